@@ -18,7 +18,8 @@ double LeafEstimator::operator()(std::span<const double> s, int a_prev, int dept
   std::copy(s.begin(), s.end(), s_.begin());
   double value = 0.0, discount = 1.0;
   for (int t = 0; t < steps; ++t) {
-    const int a = static_cast<int>(rng.below(static_cast<std::uint64_t>(model_.num_actions())));
+    int a = model_.rollout_action(s_, rng);
+    if (a < 0) a = static_cast<int>(rng.below(static_cast<std::uint64_t>(model_.num_actions())));
     const StepResult r = model_.step(s_, a, rng, s_next_, o_);
     value += discount * r.reward;
     discount *= model_.discount();

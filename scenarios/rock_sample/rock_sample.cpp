@@ -224,6 +224,20 @@ double RockSample::heuristic(std::span<const double> s, int, int) const {
   return is_terminal(s) ? 0.0 : east_value(static_cast<int>(s[0]));
 }
 
+int RockSample::rollout_action(std::span<const double> s, Rng& rng) const {
+  if (config_.leaf != RockSampleConfig::Leaf::legal_rollout) return -1;
+  // Reads the robot's cell only, which the agent knows.
+  const int x = static_cast<int>(s[0]), y = static_cast<int>(s[1]);
+  int legal[5];
+  int n = 0;
+  legal[n++] = kEast;
+  if (y + 1 < config_.size) legal[n++] = kNorth;
+  if (y > 0) legal[n++] = kSouth;
+  if (x > 0) legal[n++] = kWest;
+  if (rock_at(x, y) >= 0) legal[n++] = kSample;
+  return legal[rng.below(static_cast<std::uint64_t>(n))];
+}
+
 void RockSample::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   lo[0] = 0.0;
   hi[0] = 2.0;
@@ -273,8 +287,9 @@ ScenarioInfo rock_sample_info() {
       real_param("discount", 0.95, "discount factor", 0.0, 1.0),
       int_param("max_steps", 90, "steps per run", 1),
       int_param("layout_seed", 1, "seed of the rock placement for sizes without a layout", 0),
-      choice_param("leaf", "rollout", {"rollout", "east"},
-                   "leaf estimate: random rollouts, or the value of going EAST (observable)"),
+      choice_param("leaf", "rollout", {"rollout", "legal_rollout", "east"},
+                   "leaf estimate: uniformly random rollouts; random rollouts over the legal "
+                   "moves and SAMPLE on a rock (no CHECK); or the value of going EAST"),
   };
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
     RockSampleConfig c;
@@ -284,7 +299,10 @@ ScenarioInfo rock_sample_info() {
     c.discount = p.real("discount");
     c.max_steps = static_cast<int>(p.integer("max_steps"));
     c.layout_seed = static_cast<std::uint64_t>(p.integer("layout_seed"));
-    c.east_leaf = p.string("leaf") == "east";
+    const std::string leaf = p.string("leaf");
+    c.leaf = leaf == "east"            ? RockSampleConfig::Leaf::east
+             : leaf == "legal_rollout" ? RockSampleConfig::Leaf::legal_rollout
+                                       : RockSampleConfig::Leaf::rollout;
     return std::make_shared<RockSampleFactory>(c);
   };
   return info;

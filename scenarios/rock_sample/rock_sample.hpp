@@ -20,7 +20,11 @@ struct RockSampleConfig {
   int max_steps = 90;
   // Sizes without a published layout place the rocks at random with this seed.
   std::uint64_t layout_seed = 1;
-  bool east_leaf = false;  // leaf value 10·γ^(size-1-x) instead of random rollouts
+  enum class Leaf { rollout, legal_rollout, east };
+  // rollout: uniformly random actions; legal_rollout: random among the moves
+  // that stay on the grid or exit east, and SAMPLE on a rock cell (no CHECK,
+  // which changes nothing a rollout can use); east: 10·γ^(size-1-x).
+  Leaf leaf = Leaf::rollout;
 };
 
 // State: (x, y, rock mask, terminal). Bit i of the mask is 1 when rock i is
@@ -47,7 +51,8 @@ class RockSample final : public Model {
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double> s) const override { return s[3] != 0.0; }
   bool is_observation_informative(int action) const override { return action >= kFirstCheck; }
-  bool has_heuristic() const override { return config_.east_leaf; }
+  bool has_heuristic() const override { return config_.leaf == RockSampleConfig::Leaf::east; }
+  int rollout_action(std::span<const double> s, Rng& rng) const override;
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   bool has_stochastic_transitions() const override { return false; }

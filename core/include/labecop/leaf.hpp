@@ -9,8 +9,9 @@
 
 namespace labecop {
 
-// The model's heuristic when it has one; otherwise a uniformly random rollout
-// of at most max(0, max_depth - depth + 1) steps, discounted. Terminal: 0.
+// The model's heuristic when it has one; otherwise a rollout of at most
+// max(0, max_depth - depth + 1) steps, discounted, with the model's rollout
+// policy (uniformly random by default). Terminal: 0.
 class LeafEstimator {
  public:
   LeafEstimator(const Model& model, int max_depth);

@@ -90,6 +90,11 @@ class Model {
   virtual bool has_heuristic() const { return false; }
   virtual double heuristic(std::span<const double> s, int a_prev, int depth) const;
 
+  // The rollout policy of the default leaf estimate (models without a
+  // heuristic): the action to take in s, or -1 for a uniformly random one.
+  // Like the heuristic, it must read only what the agent could know.
+  virtual int rollout_action(std::span<const double> /*s*/, Rng& /*rng*/) const { return -1; }
+
   // Belief-level leaf (optional); nullptr when the model has none.
   virtual std::unique_ptr<BeliefLeaf> make_belief_leaf() const { return nullptr; }
 
