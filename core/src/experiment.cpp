@@ -104,7 +104,9 @@ const std::vector<std::string> kCsvColumns = {"point",
                                               "depletions",
                                               "ignored_observations",
                                               "fallback_actions",
-                                              "error"};
+                                              "error",
+                                              "final_reward",
+                                              "action_counts"};
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -147,6 +149,28 @@ std::vector<std::string> csv_split(const std::string& line) {
   return out;
 }
 
+// Action counts in a CSV field: "3;0;1;2", in the model's action order.
+std::string join_counts(const std::vector<int>& counts) {
+  std::string out;
+  for (std::size_t i = 0; i < counts.size(); ++i) out += (i ? ";" : "") + std::to_string(counts[i]);
+  return out;
+}
+
+std::vector<int> split_counts(const std::string& s) {
+  std::vector<int> out;
+  std::size_t start = 0;
+  while (start < s.size()) {
+    const std::size_t end = std::min(s.find(';', start), s.size());
+    try {
+      out.push_back(std::stoi(s.substr(start, end - start)));
+    } catch (const std::exception&) {
+      return {};
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
 std::string run_record_csv(const RunRecord& r) {
   const RunResult& x = r.result;
   const std::vector<std::string> fields = {r.point_label,
@@ -165,7 +189,9 @@ std::string run_record_csv(const RunRecord& r) {
                                            std::to_string(x.depletions),
                                            std::to_string(x.ignored_observations),
                                            std::to_string(x.fallback_actions),
-                                           x.error};
+                                           x.error,
+                                           csv_number(x.final_reward),
+                                           join_counts(x.action_counts)};
   std::string line;
   for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + csv_field(fields[i]);
   return line;
@@ -257,6 +283,10 @@ RunRecord record_from_json(const JsonValue& v) {
   x.ignored_observations = static_cast<int>(num("ignored_observations"));
   x.fallback_actions = static_cast<int>(num("fallback_actions"));
   x.error = str("error");
+  x.final_reward = num("final_reward");
+  if (const JsonValue* counts = v.find("action_counts"); counts && counts->is_array())
+    for (const JsonValue& c : counts->items)
+      x.action_counts.push_back(c.is_number() ? static_cast<int>(c.number) : 0);
   r.resumed = true;
   return r;
 }
@@ -331,6 +361,14 @@ std::string run_record_json(const RunRecord& r) {
     w.null();
   else
     w.value(x.error);
+  w.key("final_reward");
+  if (std::isfinite(x.final_reward))
+    w.value(x.final_reward);
+  else
+    w.null();
+  w.key("action_counts").begin_array();
+  for (int c : x.action_counts) w.value(c);
+  w.end_array();
   w.end_object();
   return w.take();
 }
@@ -410,6 +448,8 @@ ResultFileContents read_result_file(const std::string& path) {
     x.ignored_observations = static_cast<int>(to_double(row["ignored_observations"]));
     x.fallback_actions = static_cast<int>(to_double(row["fallback_actions"]));
     x.error = row["error"];
+    x.final_reward = to_double(row["final_reward"]);
+    x.action_counts = split_counts(row["action_counts"]);
     r.resumed = true;
     out.runs.push_back(std::move(r));
   }
@@ -479,7 +519,11 @@ std::vector<SolverSummary> summarise(const ExperimentPlan& plan, std::span<const
         episodes.push_back(r.result.mean_episodes);
         medians.push_back(r.result.median_episodes);
         plan_times.push_back(r.result.mean_plan_time_s);
+        const auto& counts = r.result.action_counts;
+        if (row.actions_per_run.size() < counts.size()) row.actions_per_run.resize(counts.size());
+        for (std::size_t a = 0; a < counts.size(); ++a) row.actions_per_run[a] += counts[a];
       }
+      for (double& a : row.actions_per_run) a /= static_cast<double>(std::max<std::size_t>(returns.size(), 1));
       const SampleStats st = sample_stats(returns);
       row.runs = static_cast<std::int64_t>(st.n);
       row.mean = st.mean;
@@ -528,7 +572,10 @@ std::string summary_json(const ExperimentPlan& plan, std::span<const SolverSumma
         .key("median_episodes_per_step")
         .value(r.median_episodes_per_step)
         .key("mean_plan_time_s")
-        .value(r.mean_plan_time_s)
+        .value(r.mean_plan_time_s);
+    w.key("actions_per_run").begin_array();
+    for (double a : r.actions_per_run) w.value(a);
+    w.end_array()
         .key("params")
         .raw(r.params_json)
         .end_object();

@@ -57,6 +57,7 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
       result.undiscounted_return += step.reward;
       discount *= model.discount();
       ++result.action_counts[static_cast<std::size_t>(action)];
+      result.final_reward = step.reward;
       ++result.steps;
 
       SirReport report;

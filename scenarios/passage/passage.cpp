@@ -359,12 +359,14 @@ void Passage::build_lane_values() {
   lane_value_.clear();
   lane_success_.clear();
   best_lane_value_.clear();
+  best_lane_.clear();
   std::vector<double> survival;    // S_t, t = 0..n
   std::vector<double> xs, ys;      // compressed coordinates
   std::vector<int> first_cover;    // per compressed cell
   std::vector<double> covered_by;  // area first covered at move t
   for (int c = 0; c < num_cells(); ++c) {
     double best = -std::numeric_limits<double>::infinity();
+    int best_lane = 0;
     for (int lane = 0; lane < lanes; ++lane) {
       // The open-loop lane policy: sideways in this row to the lane, then FORWARD.
       const int column = lane_columns_[static_cast<std::size_t>(lane)];
@@ -434,10 +436,54 @@ void Passage::build_lane_values() {
         value += (survival[t - 1] - survival[t]) * path_return(static_cast<int>(t), false);
       lane_value_.push_back(value);
       lane_success_.push_back(goal ? survival[n] : 0.0);
-      best = std::max(best, value);
+      if (value > best) {
+        best = value;
+        best_lane = lane;
+      }
     }
     best_lane_value_.push_back(best);
+    best_lane_.push_back(best_lane);
   }
+}
+
+bool Passage::reward_bounds(double& r_min, double& r_max) const {
+  const double rewards[] = {config_.collision_reward, config_.goal_reward, config_.step_reward,
+                            config_.scan_reward};
+  r_min = *std::min_element(std::begin(rewards), std::end(rewards));
+  r_max = *std::max_element(std::begin(rewards), std::end(rewards));
+  return true;
+}
+
+double Passage::despot_upper_bound(std::span<const double> s) const {
+  if (is_terminal(s)) return 0.0;
+  const double value = fully_observed_value(s);
+  if (value > config_.collision_reward) return value;
+  // No goal path: every step earns at most `per_step` until a collision ends
+  // the run (or nothing does), a mix of per_step/(1-γ) and the collision.
+  const double per_step = std::max(config_.step_reward, config_.scan_reward);
+  return std::max(per_step / (1.0 - config_.discount), config_.collision_reward);
+}
+
+double Passage::particle_lower_bound(std::span<const double> s) const {
+  if (is_terminal(s)) return 0.0;
+  const int cell = cell_of(s[0], s[1]);
+  if (cell < 0)
+    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  const std::span<const double> obstacles = s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
+  const std::span<const int> path = lane_path(cell, best_lane(cell));
+  for (std::size_t t = 0; t < path.size(); ++t)
+    if (move_id_collides(path[t], obstacles)) return path_return(static_cast<int>(t + 1), false);
+  // A path that does not collide ends at the goal (one ending on the border collides).
+  return path_return(static_cast<int>(path.size()), true);
+}
+
+int Passage::state_policy_action(std::span<const double> s) const {
+  if (is_terminal(s)) return kForward;
+  const int cell = cell_of(s[0], s[1]);
+  if (cell < 0)
+    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  const int slot = lane_path(cell, best_lane(cell)).front() % num_moves();
+  return slot == 3 ? kBackward : slot;  // the lane policy never moves backward
 }
 
 double Passage::prior_lane_value(std::span<const double> s) const {

@@ -78,6 +78,23 @@ class Passage final : public Model {
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   bool has_stochastic_transitions() const override { return false; }
 
+  // DESPOT's bounds (solvers.md §6.3, §6.5). Upper: V_FO, the value with the
+  // obstacles known; where no path reaches the goal, V_FO's -1000 is not a
+  // bound (crashing later, or never, is worth more), so the bound there is the
+  // best any goal-less run can earn. Lower: the prior lane policy of the robot's cell (the
+  // `lane` leaf's policy); it reads the position only, which every particle
+  // of a node shares, so its value on each particle's own obstacles is a
+  // valid particle bound and its action a valid default policy.
+  bool reward_bounds(double& r_min, double& r_max) const override;
+  bool has_despot_upper_bound() const override { return true; }
+  double despot_upper_bound(std::span<const double> s) const override;
+  bool has_particle_lower_bound() const override { return true; }
+  double particle_lower_bound(std::span<const double> s) const override;
+  // The policy's first action depends on the cell; DESPOT asks for it through
+  // state_policy_action, so this fixed one is only its fallback.
+  int particle_lower_bound_action() const override { return kForward; }
+  int state_policy_action(std::span<const double> s) const override;
+
   const PassageConfig& config() const { return config_; }
   int num_obstacles() const { return num_obstacles_; }
   std::size_t status_index() const { return static_cast<std::size_t>(2 + 2 * num_obstacles_); }
@@ -127,6 +144,7 @@ class Passage final : public Model {
   double lane_value(int cell, int lane) const {
     return lane_value_[static_cast<std::size_t>(cell * num_lanes() + lane)];
   }
+  int best_lane(int cell) const { return best_lane_[static_cast<std::size_t>(cell)]; }
   double lane_success_probability(int cell, int lane) const {
     return lane_success_[static_cast<std::size_t>(cell * num_lanes() + lane)];
   }
@@ -161,6 +179,7 @@ class Passage final : public Model {
   std::vector<Box> move_box_;     // the swept box of each move id
   std::vector<int> lane_columns_;
   std::vector<double> lane_value_, lane_success_, best_lane_value_;
+  std::vector<int> best_lane_;  // the first lane of the best value, per cell
   std::vector<int> lane_path_offset_, lane_path_moves_;
   // Scratch of fully_observed_value (one thread uses a model at a time).
   mutable std::vector<int> bfs_distance_, bfs_queue_;

@@ -837,3 +837,50 @@ TEST(PassagePathBelief, EdgeCases) {
   const auto s0 = make_state(4, 0.5, {2, 3, 4, 3, 6, 3});
   EXPECT_EQ(leaf->value(s0, {}, {}, 1), m.prior_lane_value(s0));
 }
+
+TEST(Passage, DespotBoundsBracketAndMatchTheLanePolicy) {
+  Passage m;
+  double r_min = 0.0, r_max = 0.0;
+  ASSERT_TRUE(m.reward_bounds(r_min, r_max));
+  EXPECT_EQ(r_min, -1000.0);
+  EXPECT_EQ(r_max, 1000.0);
+  Rng rng(7);
+  std::vector<double> s(9);
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{4, 0.5}, {2, 1.5}, {6, 2.5}}) {
+    const int cell = m.cell_of(x, y);
+    ASSERT_GE(cell, 0);
+    const double lane_x = m.lane_x(m.best_lane(cell));
+    EXPECT_NEAR(m.lane_value(cell, m.best_lane(cell)), m.prior_lane_value(make_state(x, y, {2, 3, 4, 3, 6, 3})),
+                1e-12);
+    double sum = 0.0;
+    const int n = 4000;
+    for (int r = 0; r < n; ++r) {
+      m.sample_initial_state(rng, s);
+      s[0] = x;
+      s[1] = y;
+      // The particle bound is the lane policy's return on this particle's own
+      // obstacles, which never beats the fully observed value.
+      const double lower = m.particle_lower_bound(s);
+      EXPECT_NEAR(lower, simulate_lane_policy(m, s, lane_x), 1e-9);
+      EXPECT_LE(lower, m.despot_upper_bound(s) + 1e-9);
+      sum += lower;
+    }
+    // Averaged over the prior it is the lane value (checked against Monte
+    // Carlo above), within 4 standard errors of a ±1000 return.
+    EXPECT_NEAR(sum / n, m.prior_lane_value(s), 4 * 1000.0 / std::sqrt(n));
+    // The default policy starts that same lane path.
+    const int a = m.state_policy_action(s);
+    EXPECT_EQ(a, x < lane_x ? Passage::kRight : x > lane_x ? Passage::kLeft : Passage::kForward);
+  }
+  // From the start the best lane is an outer one (the no-SCAN policy of §3.6).
+  const double start_lane = m.lane_x(m.best_lane(m.cell_of(4, 0.5)));
+  EXPECT_TRUE(start_lane == 1.0 || start_lane == 7.0) << start_lane;
+  EXPECT_EQ(m.particle_lower_bound(make_state(3, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal)), 0.0);
+  EXPECT_EQ(m.despot_upper_bound(make_state(3, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal)), 0.0);
+  // Boxed in: every move collides, so V_FO is -1000, but SCANning or
+  // crashing later is worth more; the upper bound is -1/(1-γ) = -20.
+  const auto boxed = make_state(6, 2.5, {5, 2.5, 6, 3.5, 7, 2.5});
+  EXPECT_EQ(m.fully_observed_value(boxed), -1000.0);
+  EXPECT_NEAR(m.despot_upper_bound(boxed), -20.0, 1e-9);
+  EXPECT_EQ(m.particle_lower_bound(boxed), -1000.0);
+}

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,7 @@ struct RunResult {
   int ignored_observations = 0;  // SIR fell back to unweighted particles
   int fallback_actions = 0;  // steps where the planner had no information
   std::vector<int> action_counts;  // per action
+  double final_reward = std::numeric_limits<double>::quiet_NaN();  // the last step's reward
   std::vector<StepRecord> trace;
 };
 
