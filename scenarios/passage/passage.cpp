@@ -237,7 +237,14 @@ void Passage::observation_bounds(std::span<double> lo, std::span<double> hi) con
 }
 
 double Passage::heuristic(std::span<const double> s, int, int) const {
-  return config_.leaf == PassageLeaf::fo_value ? fully_observed_value(s) : prior_lane_value(s);
+  switch (config_.leaf) {
+    case PassageLeaf::fo_value:
+      return fully_observed_value(s);
+    case PassageLeaf::lane_rollout:
+      return particle_lower_bound(s);
+    default:
+      return prior_lane_value(s);
+  }
 }
 
 std::unique_ptr<BeliefLeaf> Passage::make_belief_leaf() const {
@@ -715,12 +722,13 @@ ScenarioInfo passage_info() {
       real_param("scan_reward", d.scan_reward, "reward of SCAN (sensor cost plus step cost)"),
       real_param("discount", d.discount, "discount factor", 1e-9, 1.0),
       int_param("max_steps", d.max_steps, "steps per run", 1),
-      choice_param("leaf", "lane", {"lane", "fo_value", "lane_path_belief"},
+      choice_param("leaf", "lane", {"lane", "fo_value", "lane_path_belief", "lane_rollout"},
                    "leaf estimate: the open-loop lane value under the prior (reads only the "
                    "robot position); fo_value: the fully observed value (reads the hidden "
                    "obstacles); lane_path_belief: the lane value over the root particles "
                    "re-weighted by the episode's own history (belief-level leaf; the per-state "
-                   "heuristic stays the lane value)"),
+                   "heuristic stays the lane value); lane_rollout: a rollout of the lane policy "
+                   "the prior picks for the robot's cell, on the state's own obstacles"),
       bool_param("backward_action", d.backward_action,
                  "add a 5th action BACKWARD (0, -1); the paper lists 4"),
   };
@@ -749,6 +757,7 @@ ScenarioInfo passage_info() {
     const std::string& leaf = p.string("leaf");
     c.leaf = leaf == "fo_value"           ? PassageLeaf::fo_value
              : leaf == "lane_path_belief" ? PassageLeaf::lane_path_belief
+             : leaf == "lane_rollout"     ? PassageLeaf::lane_rollout
                                           : PassageLeaf::lane;
     c.backward_action = p.boolean("backward_action");
     Passage check(c);  // reject bad combinations at configuration time

@@ -15,7 +15,10 @@ namespace labecop {
 // Leaf estimates of §3.5. `lane` and `lane_path_belief` read only the robot
 // position (the latter adds the episode's own history at belief level);
 // `fo_value` reads the hidden obstacles and is kept as a documented variant.
-enum class PassageLeaf { lane, fo_value, lane_path_belief };
+// `lane_rollout` is a rollout of that same blind lane policy: it reads the
+// obstacles only through the simulation, as any rollout does, so unlike
+// `lane` it knows that a state past a move has survived it.
+enum class PassageLeaf { lane, fo_value, lane_path_belief, lane_rollout };
 
 struct PassageConfig {
   // Free area F = [0, area_width] x [0, area_height]; outside is the border.

@@ -290,7 +290,8 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
 }
 
 void AbtPlanner::observe(int action, std::span<const double> o, const ParticleBelief&) {
-  if (!have_root_ || !tree_.expanded(0) || action < 0 || action >= num_actions_) {
+  if (!options_.reuse_tree || !have_root_ || !tree_.expanded(0) || action < 0 ||
+      action >= num_actions_) {
     have_root_ = false;
     return;
   }
@@ -356,6 +357,9 @@ SolverInfo abt_info() {
       choice_param("estimator", "max", {"max", "mean"},
                    "belief value in backups: max over visited actions of mean Q (OPPT), or the "
                    "visit-weighted mean of all samples (TAPIR's examples)"),
+      bool_param("reuse_tree", true,
+                 "keep the subtree of the real action and observation across steps (OPPT); "
+                 "false rebuilds the tree at every step"),
   };
   add_discretisation_params(info.params);
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
@@ -363,6 +367,7 @@ SolverInfo abt_info() {
     o.c = p.real("c");
     o.max_depth = static_cast<int>(p.integer("max_depth"));
     o.estimator = p.string("estimator") == "mean" ? AbtEstimator::mean : AbtEstimator::max;
+    o.reuse_tree = p.boolean("reuse_tree");
     o.discretisation = discretiser_config(p);
     return std::unique_ptr<Planner>(std::make_unique<AbtPlanner>(model, o, seed));
   };

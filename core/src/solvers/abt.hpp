@@ -18,6 +18,7 @@ struct AbtOptions {
   double c = 2.0;     // UCB1 constant (OPPT's default ucb(2.0); per problem, §1.6)
   int max_depth = 0;  // 0: default_max_depth(discount); relative to the current belief
   AbtEstimator estimator = AbtEstimator::max;
+  bool reuse_tree = true;  // keep the matched subtree across real steps (§5.4)
   DiscretiserConfig discretisation;
 };
 
