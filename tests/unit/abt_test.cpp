@@ -43,7 +43,7 @@ TEST(Abt, IsRegisteredWithItsParameters) {
   for (const auto& s : builtin_solvers())
     if (s.name == "abt") info = &s;
   ASSERT_NE(info, nullptr);
-  for (const char* name : {"c", "max_depth", "estimator", "discretisation.kind",
+  for (const char* name : {"c", "max_depth", "estimator", "reuse_tree", "discretisation.kind",
                            "discretisation.width", "discretisation.threshold"})
     EXPECT_NE(find_param(info->params, name), nullptr) << name;
 }
@@ -256,6 +256,23 @@ TEST(Abt, ObserveReusesTheMatchedSubtree) {
       EXPECT_EQ(visits, 1000);
     }
   }
+}
+
+// reuse_tree = false rebuilds the tree at every step: after a matched
+// observation the root holds only the new step's searches.
+TEST(Abt, WithoutReuseEveryStepStartsAfresh) {
+  Tiger m({10, 0.95});
+  const ParticleBelief b0 = tiger_belief(m, 0, 1), b1 = tiger_belief(m, 1, 1);
+  Params p = with_c(300.0);
+  p.set("reuse_tree", false);
+  auto planner = abt(m, p, 9);
+  planner->plan(b0, {0.0, 3000}, 10);
+  const double o = Tiger::kHearLeft;
+  planner->observe(Tiger::kListen, std::span<const double>(&o, 1), b1);
+  planner->plan(b1, {0.0, 1000}, 9);
+  double visits = 0;
+  for (double w : planner->last_stats().root_weight) visits += w;
+  EXPECT_EQ(visits, 1000);
 }
 
 // Best open-loop policy of LightDark1D: 35.595 (exhaustive search, see

@@ -167,8 +167,9 @@ TEST_F(ExperimentTest, SummaryMatchesTheRuns) {
 
 TEST_F(ExperimentTest, JsonLinesRecordsParse) {
   const std::string out = (dir_ / "res" / "runs.jsonl").string();
-  const ExperimentResult r = run_experiment(registry_, plan({"experiment.output=\"" + out + "\""}),
-                                            {{}, false, "labecop-cli run e.toml", {}, nullptr, {}, 100});
+  const ExperimentResult r =
+      run_experiment(registry_, plan({"experiment.output=\"" + out + "\""}),
+                     {{}, false, "labecop-cli run e.toml", {}, nullptr, {}, 100});
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 1u + 16u + 1u);
   const JsonValue meta = parse_json(lines.front());
@@ -193,6 +194,16 @@ TEST_F(ExperimentTest, JsonLinesRecordsParse) {
     EXPECT_TRUE(v.find("discounted_return")->is_number());
     EXPECT_TRUE(v.find("terminal_reason")->string == "terminal" ||
                 v.find("terminal_reason")->string == "max_steps");
+    // One count per LightDark1D action, summing to the steps; the last
+    // reward is a step's (-1) or the declaration's (±100).
+    const JsonValue* counts = v.find("action_counts");
+    ASSERT_NE(counts, nullptr);
+    ASSERT_EQ(counts->items.size(), 5u);
+    double total = 0.0;
+    for (const JsonValue& c : counts->items) total += c.number;
+    EXPECT_EQ(total, v.find("steps")->number);
+    const double last = v.find("final_reward")->number;
+    EXPECT_TRUE(last == -1.0 || last == 100.0 || last == -100.0) << last;
     seen.insert({v.find("solver")->string, v.find("run")->number});
   }
   EXPECT_EQ(seen.size(), 16u);
@@ -225,6 +236,15 @@ TEST_F(ExperimentTest, ResumeSkipsFinishedRuns) {
     // runs equals that of one uninterrupted experiment.
     const ResultFileContents contents = read_result_file(out);
     EXPECT_EQ(contents.runs.size(), 16u) << ext;
+    for (const RunRecord& rec : contents.runs) {
+      const RunRecord* same = nullptr;
+      for (const RunRecord& t : third.runs)
+        if (t.solver_label == rec.solver_label && t.run == rec.run) same = &t;
+      ASSERT_NE(same, nullptr);
+      EXPECT_EQ(rec.result.action_counts, same->result.action_counts) << ext;
+      EXPECT_EQ(rec.result.final_reward, same->result.final_reward) << ext;
+    }
+    ASSERT_EQ(third.summaries[0].actions_per_run.size(), 5u);
     const ExperimentResult fresh = run_experiment(registry_, plan(), {});
     expect_same_runs(third, fresh);
     ASSERT_EQ(third.summaries.size(), 2u);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
@@ -26,13 +27,10 @@ struct Summary {
   int depletions = 0;  // SIR updates that found no surviving particle
 };
 
-inline Summary run_many(PassageLeaf leaf, int runs, std::int64_t episodes, double c,
-                        std::uint64_t seed) {
-  PassageConfig config;
-  config.leaf = leaf;
-  const Passage model(config);
-  LabecopOptions options;
-  options.c = c;
+// Runs `runs` seeded runs with planners from make_planner(model, planner_seed).
+template <class MakePlanner>
+Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std::uint64_t seed,
+                      MakePlanner make_planner) {
   SimOptions sim;
   sim.budget = {0.0, episodes};
   sim.particles = 1000;
@@ -41,8 +39,8 @@ inline Summary run_many(PassageLeaf leaf, int runs, std::int64_t episodes, doubl
   double sum = 0.0, sum_sq = 0.0;
   for (int i = 0; i < runs; ++i) {
     const std::uint64_t run_seed = derive_seed(seed, static_cast<std::uint64_t>(i));
-    LabecopPlanner planner(model, options, RunSeeds::of(run_seed).planner);
-    const RunResult r = simulate_run(model, planner, sim, run_seed);
+    auto planner = make_planner(model, RunSeeds::of(run_seed).planner);
+    const RunResult r = simulate_run(model, *planner, sim, run_seed);
     EXPECT_NE(r.terminal_reason, "error") << r.error;
     sum += r.discounted_return;
     sum_sq += r.discounted_return * r.discounted_return;
@@ -66,6 +64,18 @@ inline Summary run_many(PassageLeaf leaf, int runs, std::int64_t episodes, doubl
   s.goal_rate /= runs;
   s.steps /= runs;
   return s;
+}
+
+inline Summary run_many(PassageLeaf leaf, int runs, std::int64_t episodes, double c,
+                        std::uint64_t seed) {
+  PassageConfig config;
+  config.leaf = leaf;
+  const Passage model(config);
+  LabecopOptions options;
+  options.c = c;
+  return run_many_with(model, runs, episodes, seed, [&](const Passage& m, std::uint64_t s) {
+    return std::make_unique<LabecopPlanner>(m, options, s);
+  });
 }
 
 inline void print(const char* label, const Summary& s, std::int64_t episodes, double c) {

@@ -850,8 +850,8 @@ TEST(Passage, DespotBoundsBracketAndMatchTheLanePolicy) {
     const int cell = m.cell_of(x, y);
     ASSERT_GE(cell, 0);
     const double lane_x = m.lane_x(m.best_lane(cell));
-    EXPECT_NEAR(m.lane_value(cell, m.best_lane(cell)), m.prior_lane_value(make_state(x, y, {2, 3, 4, 3, 6, 3})),
-                1e-12);
+    EXPECT_NEAR(m.lane_value(cell, m.best_lane(cell)),
+                m.prior_lane_value(make_state(x, y, {2, 3, 4, 3, 6, 3})), 1e-12);
     double sum = 0.0;
     const int n = 4000;
     for (int r = 0; r < n; ++r) {
@@ -883,4 +883,21 @@ TEST(Passage, DespotBoundsBracketAndMatchTheLanePolicy) {
   EXPECT_EQ(m.fully_observed_value(boxed), -1000.0);
   EXPECT_NEAR(m.despot_upper_bound(boxed), -20.0, 1e-9);
   EXPECT_EQ(m.particle_lower_bound(boxed), -1000.0);
+}
+
+TEST(Passage, LaneRolloutLeafIsTheLanePolicyOnTheStatesObstacles) {
+  PassageConfig c;
+  c.leaf = PassageLeaf::lane_rollout;
+  const Passage m(c);
+  // From the start the prior picks lane 1 (lanes 1 and 7 tie; the first
+  // wins). Obstacle 1 at X = 1.5, Y = 2.6 blocks it: the lane policy (3 LEFT
+  // moves, then FORWARD) collides on its 5th move, 1.5 -> 2.5.
+  const int cell = m.cell_of(4, 0.5);
+  ASSERT_EQ(m.lane_x(m.best_lane(cell)), 1.0);
+  const auto blocked = make_state(4, 0.5, {1.5, 2.6, 4, 3, 6, 3});
+  const auto free = make_state(4, 0.5, {2.5, 3.0, 4, 3, 6, 3});
+  EXPECT_NEAR(m.heuristic(blocked, Passage::kForward, 1), m.path_return(5, false), 1e-9);
+  EXPECT_NEAR(m.heuristic(free, Passage::kForward, 1), m.path_return(8, true), 1e-9);
+  EXPECT_EQ(m.state_policy_action(free), Passage::kLeft);
+  EXPECT_EQ(m.heuristic(make_state(4, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal), 0, 2), 0.0);
 }

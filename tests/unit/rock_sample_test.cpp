@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
+#include "labecop/leaf.hpp"
 #include "labecop/registry.hpp"
 #include "labecop/scenarios.hpp"
 
@@ -182,4 +184,49 @@ TEST(RockSample, RegisteredWithSizeAndRockParameters) {
   for (int i = 0; i < 9; ++i)
     for (int j = 0; j < i; ++j) EXPECT_NE(g.rock_position(i), g.rock_position(j));
   EXPECT_EQ(g.start(), std::make_pair(0, 3));
+}
+
+TEST(RockSample, LegalRolloutPicksUniformlyAmongTheLegalActions) {
+  RockSampleConfig c;
+  c.leaf = RockSampleConfig::Leaf::legal_rollout;
+  const RockSample m(c);
+  EXPECT_FALSE(m.has_heuristic());
+  Rng rng(5);
+  auto frequencies = [&](double x, double y) {
+    const double s[4] = {x, y, 255.0, 0.0};
+    std::map<int, int> seen;
+    for (int i = 0; i < 4000; ++i) ++seen[m.rollout_action(s, rng)];
+    return seen;
+  };
+  // Corner (0, 0), no rock: EAST and NORTH only.
+  auto corner = frequencies(0, 0);
+  ASSERT_EQ(corner.size(), 2u);
+  EXPECT_NEAR(corner[RockSample::kEast], 2000, 4 * std::sqrt(1000.0));
+  EXPECT_NEAR(corner[RockSample::kNorth], 2000, 4 * std::sqrt(1000.0));
+  // On rock 1 at (0, 1): EAST, NORTH, SOUTH and SAMPLE, never WEST or CHECK.
+  auto on_rock = frequencies(0, 1);
+  ASSERT_EQ(on_rock.size(), 4u);
+  for (int a : {RockSample::kEast, RockSample::kNorth, RockSample::kSouth, RockSample::kSample})
+    EXPECT_NEAR(on_rock[a], 1000, 4 * std::sqrt(750.0)) << a;
+  // The east edge: EAST exits, so it stays legal.
+  EXPECT_EQ(frequencies(6, 6).count(RockSample::kEast), 1u);
+
+  // The leaf never pays for a wall; uniform rollouts from the same corner do.
+  LeafEstimator legal(m, 90);
+  const RockSample uniform_model;
+  EXPECT_EQ(uniform_model.rollout_action(std::vector<double>{0, 0, 0, 0}, rng), -1);
+  LeafEstimator uniform(uniform_model, 90);
+  const std::vector<double> s{0, 0, 0.0, 0.0};  // every rock bad
+  double legal_min = 0.0, legal_sum = 0.0, uniform_sum = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double v = legal(s, RockSample::kEast, 2, rng);
+    legal_min = std::min(legal_min, v);
+    legal_sum += v;
+    uniform_sum += uniform(s, RockSample::kEast, 2, rng);
+  }
+  // Without walls a step costs at most a bad sample (-10), so no rollout is
+  // below -10 / (1 - γ) = -200; a single wall already costs -100.
+  EXPECT_GE(legal_min, -200.0);
+  EXPECT_GT(legal_sum / 200, -30.0);  // measured -10.6 (seed 5); uniform: -323
+  EXPECT_LT(uniform_sum / 200, -100.0);
 }
