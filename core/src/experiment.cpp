@@ -523,7 +523,8 @@ std::vector<SolverSummary> summarise(const ExperimentPlan& plan, std::span<const
         if (row.actions_per_run.size() < counts.size()) row.actions_per_run.resize(counts.size());
         for (std::size_t a = 0; a < counts.size(); ++a) row.actions_per_run[a] += counts[a];
       }
-      for (double& a : row.actions_per_run) a /= static_cast<double>(std::max<std::size_t>(returns.size(), 1));
+      for (double& a : row.actions_per_run)
+        a /= static_cast<double>(std::max<std::size_t>(returns.size(), 1));
       const SampleStats st = sample_stats(returns);
       row.runs = static_cast<std::int64_t>(st.n);
       row.mean = st.mean;
@@ -575,10 +576,7 @@ std::string summary_json(const ExperimentPlan& plan, std::span<const SolverSumma
         .value(r.mean_plan_time_s);
     w.key("actions_per_run").begin_array();
     for (double a : r.actions_per_run) w.value(a);
-    w.end_array()
-        .key("params")
-        .raw(r.params_json)
-        .end_object();
+    w.end_array().key("params").raw(r.params_json).end_object();
   }
   w.end_array().end_object();
   return w.take();
@@ -620,11 +618,16 @@ std::string trace_records_json(const Model& model, const RunRecord& record) {
     const StepRecord& st = record.result.trace[t];
     JsonWriter w;
     w.begin_object()
-        .key("type").value("step")
-        .key("point").value(record.point_label)
-        .key("solver").value(record.solver_label)
-        .key("run").value(record.run)
-        .key("t").value(static_cast<std::int64_t>(t))
+        .key("type")
+        .value("step")
+        .key("point")
+        .value(record.point_label)
+        .key("solver")
+        .value(record.solver_label)
+        .key("run")
+        .value(record.run)
+        .key("t")
+        .value(static_cast<std::int64_t>(t))
         .key("state");
     write_array(w, st.state);
     w.key("action").value(st.action).key("action_name").value(model.action_name(st.action));
@@ -632,9 +635,12 @@ std::string trace_records_json(const Model& model, const RunRecord& record) {
     write_array(w, st.observation);
     w.key("reward").value(st.reward).key("terminal").value(st.terminal).key("next_state");
     write_array(w, st.next_state);
-    w.key("episodes").value(st.plan.episodes)
-        .key("plan_time_s").value(st.plan.plan_time_s)
-        .key("depth").value(st.plan.max_depth_reached)
+    w.key("episodes")
+        .value(st.plan.episodes)
+        .key("plan_time_s")
+        .value(st.plan.plan_time_s)
+        .key("depth")
+        .value(st.plan.max_depth_reached)
         .key("root_q");
     write_array(w, st.plan.root_q);
     w.key("root_weight");
@@ -643,10 +649,14 @@ std::string trace_records_json(const Model& model, const RunRecord& record) {
     for (std::size_t i = 0; i + dim <= st.belief_sample.size(); i += dim)
       write_array(w, std::span<const double>(st.belief_sample).subspan(i, dim));
     w.end_array();
-    w.key("filter").begin_object()
-        .key("depleted").value(st.filter.depleted)
-        .key("observation_ignored").value(st.filter.observation_ignored)
-        .key("ess").value(st.filter.ess)
+    w.key("filter")
+        .begin_object()
+        .key("depleted")
+        .value(st.filter.depleted)
+        .key("observation_ignored")
+        .value(st.filter.observation_ignored)
+        .key("ess")
+        .value(st.filter.ess)
         .end_object();
     w.end_object();
     out += w.str();
@@ -815,15 +825,24 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
     const std::unique_ptr<Model> model = factories.front()->create();
     JsonWriter head;
     head.begin_object()
-        .key("type").value("trace_meta")
-        .key("schema").value(1)
-        .key("model").value(plan.base.model_name)
-        .key("state_dim").value(model->state_dim())
-        .key("obs_dim").value(model->obs_dim())
-        .key("discount").value(model->discount())
-        .key("actions").begin_array();
+        .key("type")
+        .value("trace_meta")
+        .key("schema")
+        .value(1)
+        .key("model")
+        .value(plan.base.model_name)
+        .key("state_dim")
+        .value(model->state_dim())
+        .key("obs_dim")
+        .value(model->obs_dim())
+        .key("discount")
+        .value(model->discount())
+        .key("actions")
+        .begin_array();
     for (int a = 0; a < model->num_actions(); ++a) head.value(model->action_name(a));
-    head.end_array().key("belief_rows").value(static_cast<std::int64_t>(options.trace_particles))
+    head.end_array()
+        .key("belief_rows")
+        .value(static_cast<std::int64_t>(options.trace_particles))
         .end_object();
     trace << head.str() << '\n' << std::flush;
   }

@@ -476,7 +476,8 @@ double Passage::particle_lower_bound(std::span<const double> s) const {
   const int cell = cell_of(s[0], s[1]);
   if (cell < 0)
     throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
-  const std::span<const double> obstacles = s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
+  const std::span<const double> obstacles =
+      s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
   const std::span<const int> path = lane_path(cell, best_lane(cell));
   for (std::size_t t = 0; t < path.size(); ++t)
     if (move_id_collides(path[t], obstacles)) return path_return(static_cast<int>(t + 1), false);

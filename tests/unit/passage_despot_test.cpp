@@ -17,12 +17,13 @@ TEST(DespotPassage, BeatsNeverScanAndScans) {
   p.set("discretisation.threshold", 0.1);
   const int runs = 60;
   const std::int64_t trials = 300;
-  const Summary s = run_many_with(model, runs, trials, 1, [&](const Passage& m, std::uint64_t seed) {
-    return tree_testing::make_planner("despot", m, p, seed);
-  });
-  std::printf("despot passage: %d runs, %lld trials/step: %.1f +- %.1f, %.2f scans/run, goal %.2f\n",
-              s.runs, static_cast<long long>(trials), s.mean, s.ci95, s.scans_per_run,
-              s.goal_rate);
+  const Summary s =
+      run_many_with(model, runs, trials, 1, [&](const Passage& m, std::uint64_t seed) {
+        return tree_testing::make_planner("despot", m, p, seed);
+      });
+  std::printf(
+      "despot passage: %d runs, %lld trials/step: %.1f +- %.1f, %.2f scans/run, goal %.2f\n",
+      s.runs, static_cast<long long>(trials), s.mean, s.ci95, s.scans_per_run, s.goal_rate);
   // The 100-run, 3000-trial experiment gave 517.5 ± 56.2 with 1.54 scans/run
   // and 96% goals (docs/results.md); 30 runs at 300 trials gave 502.5 ± 136.
   EXPECT_GT(s.mean - s.ci95, kNeverScanValue);

@@ -60,7 +60,7 @@ struct SolverSummary {
   double median_episodes_per_step = 0.0;  // median over runs of each run's median
   double mean_plan_time_s = 0.0;
   std::vector<double> actions_per_run;  // mean count of each action (model order)
-  std::string params_json = "{}";  // the parameters the file set for this entry
+  std::string params_json = "{}";       // the parameters the file set for this entry
 };
 
 struct Progress {

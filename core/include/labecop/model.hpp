@@ -54,8 +54,8 @@ class Model {
 
   // The generative model G(s, a) -> (s', o, r, terminal). s_next and o have
   // state_dim() and obs_dim() values.
-  virtual StepResult step(std::span<const double> s, int action, Rng& rng,
-                          std::span<double> s_next, std::span<double> o) const = 0;
+  virtual StepResult step(std::span<const double> s, int action, Rng& rng, std::span<double> s_next,
+                          std::span<double> o) const = 0;
 
   // log Z(s', a, o), natural log, up to a constant that depends only on (a, o).
   // -inf means probability 0. NaN or +inf is a model error.

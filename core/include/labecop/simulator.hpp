@@ -18,13 +18,13 @@ struct SimOptions {
   Budget budget;
   std::size_t particles = 1000;
   double max_proposal_factor = 10.0;
-  int max_steps = 0;          // 0: the model's own max_steps()
-  bool record_trace = false;  // keep a StepRecord per step
+  int max_steps = 0;                  // 0: the model's own max_steps()
+  bool record_trace = false;          // keep a StepRecord per step
   std::size_t trace_particles = 100;  // belief sample size kept per trace step
 };
 
 struct StepRecord {
-  std::vector<double> state;       // true state before the action
+  std::vector<double> state;  // true state before the action
   int action = 0;
   std::vector<double> observation;
   std::vector<double> next_state;
@@ -45,9 +45,9 @@ struct RunResult {
   double mean_episodes = 0.0;
   double median_episodes = 0.0;
   double first_episodes = 0.0;
-  int depletions = 0;        // SIR updates that found no survivor at first
-  int ignored_observations = 0;  // SIR fell back to unweighted particles
-  int fallback_actions = 0;  // steps where the planner had no information
+  int depletions = 0;              // SIR updates that found no survivor at first
+  int ignored_observations = 0;    // SIR fell back to unweighted particles
+  int fallback_actions = 0;        // steps where the planner had no information
   std::vector<int> action_counts;  // per action
   double final_reward = std::numeric_limits<double>::quiet_NaN();  // the last step's reward
   std::vector<StepRecord> trace;
