@@ -73,11 +73,14 @@ ScenarioInfo tiger_info() {
   info.params = {
       int_param("max_steps", 90, "the horizon H (steps per run)", 1),
       real_param("discount", 0.95, "discount factor", 0.0, 1.0),
+      choice_param("leaf", "rollout", {"rollout", "zero"},
+                   "leaf estimate: random rollouts, or 0 (reads nothing)"),
   };
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
     TigerConfig c;
     c.max_steps = static_cast<int>(p.integer("max_steps"));
     c.discount = p.real("discount");
+    c.zero_leaf = p.string("leaf") == "zero";
     return std::make_shared<TigerFactory>(c);
   };
   return info;

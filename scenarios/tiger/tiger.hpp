@@ -8,6 +8,10 @@ namespace labecop {
 struct TigerConfig {
   int max_steps = 90;  // the horizon H; every run lasts exactly H steps
   double discount = 0.95;
+  // Leaf estimate: false = random rollouts (the default of solvers.md §1.5),
+  // true = 0, which reads nothing; random rollouts open doors and are worth
+  // about -100 per opening, which swamps the values near the root.
+  bool zero_leaf = false;
 };
 
 // State: 0 TIGER-LEFT, 1 TIGER-RIGHT. Actions: 0 LISTEN, 1 OPEN-LEFT, 2 OPEN-RIGHT.
@@ -37,8 +41,27 @@ class Tiger final : public Model {
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double>) const override { return false; }
+  bool has_heuristic() const override { return config_.zero_leaf; }
+  double heuristic(std::span<const double>, int, int) const override { return 0.0; }
   bool is_observation_informative(int action) const override { return action == kListen; }
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
+
+  // DESPOT's bounds: the best reward (+10) every step above, the blind policy
+  // "listen forever" below; both over the infinite horizon, so valid for any H.
+  bool reward_bounds(double& r_min, double& r_max) const override {
+    r_min = -100.0;
+    r_max = 10.0;
+    return true;
+  }
+  bool has_despot_upper_bound() const override { return true; }
+  double despot_upper_bound(std::span<const double>) const override {
+    return 10.0 / (1.0 - config_.discount);
+  }
+  bool has_particle_lower_bound() const override { return true; }
+  double particle_lower_bound(std::span<const double>) const override {
+    return -1.0 / (1.0 - config_.discount);
+  }
+  int particle_lower_bound_action() const override { return kListen; }
 
   // R(s, a): the reward depends on the state before the action.
   static double reward(int state, int action);

@@ -14,48 +14,11 @@
 #include "tag/tag.hpp"
 #include "tiger/tiger.hpp"
 #include "tiger_oracle.hpp"
+#include "tree_solver_testing.hpp"
 
 using namespace labecop;
 
 namespace {
-
-// Tiger with DESPOT bounds: U = 10 / (1 - γ) (the best reward every step) and
-// the blind policy "listen forever", -1 / (1 - γ).
-class BoundedTiger final : public Model {
- public:
-  explicit BoundedTiger(int horizon) : tiger_(TigerConfig{horizon, 0.95}) {}
-  std::string name() const override { return "bounded_tiger"; }
-  int state_dim() const override { return 1; }
-  int obs_dim() const override { return 1; }
-  int num_actions() const override { return 3; }
-  std::string action_name(int a) const override { return tiger_.action_name(a); }
-  double discount() const override { return 0.95; }
-  int max_steps() const override { return tiger_.max_steps(); }
-  void sample_initial_state(Rng& rng, std::span<double> s) const override {
-    tiger_.sample_initial_state(rng, s);
-  }
-  StepResult step(std::span<const double> s, int a, Rng& rng, std::span<double> sn,
-                  std::span<double> o) const override {
-    return tiger_.step(s, a, rng, sn, o);
-  }
-  double obs_log_density(std::span<const double> sn, int a,
-                         std::span<const double> o) const override {
-    return tiger_.obs_log_density(sn, a, o);
-  }
-  bool is_terminal(std::span<const double>) const override { return false; }
-  bool is_observation_informative(int a) const override { return a == Tiger::kListen; }
-  void observation_bounds(std::span<double> lo, std::span<double> hi) const override {
-    tiger_.observation_bounds(lo, hi);
-  }
-  bool has_despot_upper_bound() const override { return true; }
-  double despot_upper_bound(std::span<const double>) const override { return 10.0 / 0.05; }
-  bool has_particle_lower_bound() const override { return true; }
-  double particle_lower_bound(std::span<const double>) const override { return -1.0 / 0.05; }
-  int particle_lower_bound_action() const override { return Tiger::kListen; }
-
- private:
-  Tiger tiger_;
-};
 
 ParticleBelief tiger_belief(int left, int right) {
   ParticleBelief b(1);
@@ -95,7 +58,7 @@ Summary run_many(const Model& m, const DespotOptions& o, std::int64_t trials, in
 }  // namespace
 
 TEST(Despot, CreationFailsWithoutBoundsAndNamesWhatIsMissing) {
-  Tiger plain;  // no bounds and no reward bounds
+  const tree_testing::Bandit plain({1.0, 2.0});  // no bounds and no reward bounds
   try {
     DespotPlanner planner(plain, options(10), 1);
     FAIL() << "expected Error(unsupported)";
@@ -104,7 +67,7 @@ TEST(Despot, CreationFailsWithoutBoundsAndNamesWhatIsMissing) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("despot_upper_bound"), std::string::npos) << msg;
     EXPECT_NE(msg.find("particle_lower_bound"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("tiger"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("bandit"), std::string::npos) << msg;
   }
   Registry reg;
   const SolverInfo* info = reg.find_solver("despot");
@@ -208,7 +171,7 @@ TEST(Despot, SameSeedAndTrialBudgetGiveIdenticalRuns) {
 
 TEST(Despot, TigerListensUntilConfidentThenOpensTheRightDoor) {
   const int horizon = 20;
-  BoundedTiger m(horizon);
+  const Tiger m(TigerConfig{horizon, 0.95});  // with its DESPOT bounds
   tiger_oracle::Oracle oracle(0.95);
   // b0: listening is best; the lower-bound Q ranks it first, like the oracle.
   {
