@@ -264,6 +264,13 @@ double Passage::lane_x(int lane) const {
   return config_.start_x + lane_columns_[static_cast<std::size_t>(lane)] * config_.step_length;
 }
 
+int Passage::cell_of_state(std::span<const double> s) const {
+  const int cell = cell_of(s[0], s[1]);
+  if (cell < 0)
+    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  return cell;
+}
+
 int Passage::cell_of(double x, double y) const {
   const double fi = (x - config_.start_x) / config_.step_length;
   const double fj = (y - config_.start_y) / config_.step_length;
@@ -473,9 +480,7 @@ double Passage::despot_upper_bound(std::span<const double> s) const {
 
 double Passage::particle_lower_bound(std::span<const double> s) const {
   if (is_terminal(s)) return 0.0;
-  const int cell = cell_of(s[0], s[1]);
-  if (cell < 0)
-    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  const int cell = cell_of_state(s);
   const std::span<const double> obstacles =
       s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
   const std::span<const int> path = lane_path(cell, best_lane(cell));
@@ -487,26 +492,28 @@ double Passage::particle_lower_bound(std::span<const double> s) const {
 
 int Passage::state_policy_action(std::span<const double> s) const {
   if (is_terminal(s)) return kForward;
-  const int cell = cell_of(s[0], s[1]);
-  if (cell < 0)
-    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
-  const int slot = lane_path(cell, best_lane(cell)).front() % num_moves();
-  return slot == 3 ? kBackward : slot;  // the lane policy never moves backward
+  const int cell = cell_of_state(s);
+  // Lane paths are sideways moves and FORWARD only, whose slots are their actions.
+  return lane_path(cell, best_lane(cell)).front() % num_moves();
+}
+
+int Passage::default_policy_action(std::span<const double> states,
+                                   std::span<const double> weights) const {
+  // Every live particle shares the robot position, so the lane policy's
+  // action of the first is the whole set's (no tally over all of them).
+  return weights.empty() ? -1
+                         : state_policy_action(states.first(static_cast<std::size_t>(state_dim())));
 }
 
 double Passage::prior_lane_value(std::span<const double> s) const {
   if (is_terminal(s)) return 0.0;
-  const int cell = cell_of(s[0], s[1]);
-  if (cell < 0)
-    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  const int cell = cell_of_state(s);
   return best_lane_value_[static_cast<std::size_t>(cell)];
 }
 
 double Passage::fully_observed_value(std::span<const double> s) const {
   if (is_terminal(s)) return 0.0;
-  const int start = cell_of(s[0], s[1]);
-  if (start < 0)
-    throw Error(ErrorCode::invalid, "passage: the robot position is not a lattice cell");
+  const int start = cell_of_state(s);
   const auto obstacles = s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
   // Breadth-first search: the first goal move found from the nearest cells is
   // a shortest path, and with a constant step reward it is the best path.

@@ -97,6 +97,8 @@ class Passage final : public Model {
   // state_policy_action, so this fixed one is only its fallback.
   int particle_lower_bound_action() const override { return kForward; }
   int state_policy_action(std::span<const double> s) const override;
+  int default_policy_action(std::span<const double> states,
+                            std::span<const double> weights) const override;
 
   const PassageConfig& config() const { return config_; }
   int num_obstacles() const { return num_obstacles_; }
@@ -131,7 +133,8 @@ class Passage final : public Model {
   double cell_x(int cell) const;
   double cell_y(int cell) const;
   double lane_x(int lane) const;
-  int cell_of(double x, double y) const;  // -1 when (x, y) is not a cell
+  int cell_of(double x, double y) const;               // -1 when (x, y) is not a cell
+  int cell_of_state(std::span<const double> s) const;  // throws when not a cell
   // The cell a move slot leads to, or kMoveToGoal / kMoveToBorder.
   static constexpr int kMoveToGoal = -1, kMoveToBorder = -2;
   int move_target(int cell, int slot) const {

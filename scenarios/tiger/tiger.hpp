@@ -46,20 +46,21 @@ class Tiger final : public Model {
   bool is_observation_informative(int action) const override { return action == kListen; }
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
 
-  // DESPOT's bounds: the best reward (+10) every step above, the blind policy
-  // "listen forever" below; both over the infinite horizon, so valid for any H.
+  // DESPOT's bounds: the best reward (escaping) every step above, the blind
+  // policy "listen forever" below; both over the infinite horizon, so valid
+  // for any H.
   bool reward_bounds(double& r_min, double& r_max) const override {
-    r_min = -100.0;
-    r_max = 10.0;
+    r_min = kTigerReward;
+    r_max = kEscapeReward;
     return true;
   }
   bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double>) const override {
-    return 10.0 / (1.0 - config_.discount);
+    return kEscapeReward / (1.0 - config_.discount);
   }
   bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double>) const override {
-    return -1.0 / (1.0 - config_.discount);
+    return kListenReward / (1.0 - config_.discount);
   }
   int particle_lower_bound_action() const override { return kListen; }
 

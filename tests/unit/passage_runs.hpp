@@ -49,12 +49,7 @@ Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std
     s.runs_with_scan += scans > 0;
     s.steps += r.steps;
     s.depletions += r.depletions;
-    // Every step but the last earns -1 (a move) or -51 (SCAN); the last is the
-    // terminal ±1000 when the run ended there.
-    if (r.terminal_reason == "terminal") {
-      const double last = r.undiscounted_return + 51.0 * scans + (r.steps - 1 - scans);
-      s.goal_rate += std::abs(last - 1000.0) < 1e-6;
-    }
+    s.goal_rate += r.terminal_reason == "terminal" && r.final_reward == 1000.0;
   }
   s.mean = sum / runs;
   const double sd = std::sqrt(std::max(0.0, sum_sq / runs - s.mean * s.mean) * runs / (runs - 1.0));
