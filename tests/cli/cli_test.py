@@ -189,6 +189,16 @@ def case_run_solver_select():
     require("--solver zz" in p.stderr, "unknown solver label reported", p)
 
 
+def case_shipped_files():
+    # Every experiment file the project ships must load, build its model and
+    # create each of its solvers.
+    scenarios = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scenarios")
+    files = sorted(f for f in os.listdir(scenarios) if f.endswith(".toml"))
+    require(len(files) >= 7, f"the shipped experiment files are found ({files})")
+    for f in files:
+        run("check", os.path.join(scenarios, f), expect=0)
+
+
 CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
 if CASE not in CASES:
     sys.exit(f"unknown case {CASE}; cases: {', '.join(CASES)}")
