@@ -10,7 +10,7 @@ namespace labecop {
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr double kHalfLog2Pi = 0.91893853320467274178;
-}
+}  // namespace
 
 void BeliefStats::reset(int num_actions) {
   shift = kNegInf;
@@ -72,8 +72,7 @@ LabecopPlanner::LabecopPlanner(const Model& model, const LabecopOptions& options
     : model_(model),
       options_(options),
       rng_(seed),
-      leaf_(model, options.max_depth > 0 ? options.max_depth
-                                         : default_max_depth(model.discount())),
+      leaf_(model, options.max_depth > 0 ? options.max_depth : default_max_depth(model.discount())),
       dim_(static_cast<std::size_t>(model.state_dim())),
       obs_dim_(static_cast<std::size_t>(model.obs_dim())),
       num_actions_(model.num_actions()) {
@@ -185,6 +184,7 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   episode_obs_.reserve((static_cast<std::size_t>(depth_limit_) + 1) * obs_dim_);
   episode_actions_.reserve(static_cast<std::size_t>(depth_limit_) + 1);
   if (belief_leaf_) belief_leaf_->prepare(belief);
+  leaf_.prepare(belief);
 
   stats_ = PlanStats{};
   stats_.root_q.assign(static_cast<std::size_t>(num_actions_), std::nan(""));
@@ -237,11 +237,11 @@ void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, cons
     // Cached predictions: no model call in the hot loop.
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t k = next.slots[i];
-      next.logw[i] += to.pred_ok[k]
-                          ? cached_log_density(to, k, o)
-                          : checked_log_density(
-                                model_.obs_log_density(stored_state(to.state[k]), action, o),
-                                model_, action);
+      next.logw[i] +=
+          to.pred_ok[k]
+              ? cached_log_density(to, k, o)
+              : checked_log_density(model_.obs_log_density(stored_state(to.state[k]), action, o),
+                                    model_, action);
     }
     reweighted_ += n;
   } else if (model_.is_observation_informative(action)) {
@@ -283,7 +283,8 @@ void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, cons
     const double offset = rng_.uniform() * stride;
     const double boost = std::log(stride);
     for (std::size_t i = 0; i < m; ++i) {
-      const auto src = std::min(kept - 1, static_cast<std::size_t>(offset + stride * static_cast<double>(i)));
+      const auto src =
+          std::min(kept - 1, static_cast<std::size_t>(offset + stride * static_cast<double>(i)));
       next.slots[i] = next.slots[src];
       next.logw[i] = next.logw[src] + boost;
     }
@@ -317,8 +318,7 @@ void LabecopPlanner::sample_episode() {
       at.stats.wsum = root_wsum_;
       at.stats.ssum = root_ssum_;
       at.stats.wtot = root_wtot_;
-      at.stats.nplus =
-          options_.count_ended_in_nplus ? root_entries_ : root_entries_ - root_ended_;
+      at.stats.nplus = options_.count_ended_in_nplus ? root_entries_ : root_entries_ - root_ended_;
     } else {
       compute_stats(nodes_[static_cast<std::size_t>(node)], at);
     }
@@ -373,11 +373,10 @@ void LabecopPlanner::sample_episode() {
 
 double LabecopPlanner::leaf_value(Leaf leaf, int length) {
   if (leaf != Leaf::heuristic) return 0.0;
-  const std::span<const double> s_last(episode_states_.data() + static_cast<std::size_t>(length) * dim_,
-                                       dim_);
+  const std::span<const double> s_last(
+      episode_states_.data() + static_cast<std::size_t>(length) * dim_, dim_);
   if (model_.is_terminal(s_last)) return 0.0;
-  if (belief_leaf_)
-    return belief_leaf_->value(s_last, episode_actions_, episode_obs_, length + 1);
+  if (belief_leaf_) return belief_leaf_->value(s_last, episode_actions_, episode_obs_, length + 1);
   return leaf_(s_last, episode_actions_.back(), length + 1, rng_);
 }
 
