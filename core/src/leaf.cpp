@@ -5,7 +5,7 @@
 namespace labecop {
 
 LeafEstimator::LeafEstimator(const Model& model, int max_depth)
-    : model_(model), max_depth_(max_depth), state_leaf_(model.make_state_leaf()) {
+    : model_(model), max_depth_(max_depth) {
   s_.resize(static_cast<std::size_t>(model.state_dim()));
   s_next_.resize(s_.size());
   o_.resize(static_cast<std::size_t>(model.obs_dim()));
@@ -13,7 +13,6 @@ LeafEstimator::LeafEstimator(const Model& model, int max_depth)
 
 double LeafEstimator::operator()(std::span<const double> s, int a_prev, int depth, Rng& rng) {
   if (model_.is_terminal(s)) return 0.0;
-  if (state_leaf_) return state_leaf_->value(s, a_prev, depth);
   if (model_.has_heuristic()) return model_.heuristic(s, a_prev, depth);
   const int steps = std::max(0, max_depth_ - depth + 1);
   std::copy(s.begin(), s.end(), s_.begin());

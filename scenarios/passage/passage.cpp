@@ -241,7 +241,6 @@ double Passage::heuristic(std::span<const double> s, int, int) const {
     case PassageLeaf::fo_value:
       return fully_observed_value(s);
     case PassageLeaf::lane_rollout:
-    case PassageLeaf::belief_lane_rollout:  // without a root belief: the prior's lane
       return particle_lower_bound(s);
     default:
       return prior_lane_value(s);
@@ -251,11 +250,6 @@ double Passage::heuristic(std::span<const double> s, int, int) const {
 std::unique_ptr<BeliefLeaf> Passage::make_belief_leaf() const {
   if (config_.leaf != PassageLeaf::lane_path_belief) return nullptr;
   return std::make_unique<PassagePathBeliefLeaf>(*this);
-}
-
-std::unique_ptr<StateLeaf> Passage::make_state_leaf() const {
-  if (config_.leaf != PassageLeaf::belief_lane_rollout) return nullptr;
-  return std::make_unique<PassageBeliefLaneRollout>(*this);
 }
 
 // ---- lattice ---------------------------------------------------------------
@@ -487,12 +481,9 @@ double Passage::despot_upper_bound(std::span<const double> s) const {
 double Passage::particle_lower_bound(std::span<const double> s) const {
   if (is_terminal(s)) return 0.0;
   const int cell = cell_of_state(s);
-  return lane_policy_return(cell, best_lane(cell),
-                            s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_)));
-}
-
-double Passage::lane_policy_return(int cell, int lane, std::span<const double> obstacles) const {
-  const std::span<const int> path = lane_path(cell, lane);
+  const std::span<const double> obstacles =
+      s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
+  const std::span<const int> path = lane_path(cell, best_lane(cell));
   for (std::size_t t = 0; t < path.size(); ++t)
     if (move_id_collides(path[t], obstacles)) return path_return(static_cast<int>(t + 1), false);
   // A path that does not collide ends at the goal (one ending on the border collides).
@@ -548,49 +539,6 @@ double Passage::fully_observed_value(std::span<const double> s) const {
     }
   }
   return config_.collision_reward;  // no collision-free path to the goal
-}
-
-// ---- root-belief lane rollout ------------------------------------------------
-
-void PassageBeliefLaneRollout::prepare(const ParticleBelief& root) {
-  const auto span = static_cast<std::size_t>(2 * model_.num_obstacles());
-  obstacles_.clear();
-  weights_.clear();
-  const std::vector<double> w = root.normalised_weights();
-  for (std::size_t i = 0; i < root.size(); ++i) {
-    const auto s = root.state(i);
-    if (model_.is_terminal(s) || !(w[i] > 0.0)) continue;
-    const auto o = s.subspan(2, span);
-    obstacles_.insert(obstacles_.end(), o.begin(), o.end());
-    weights_.push_back(w[i]);
-  }
-  lane_.assign(static_cast<std::size_t>(model_.num_cells()), -1);
-}
-
-int PassageBeliefLaneRollout::lane_for(int cell) {
-  int& lane = lane_[static_cast<std::size_t>(cell)];
-  if (lane >= 0) return lane;
-  if (weights_.empty()) return lane = model_.best_lane(cell);  // nothing learnt: the prior's
-  const auto span = static_cast<std::size_t>(2 * model_.num_obstacles());
-  double best = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < model_.num_lanes(); ++k) {
-    double mean = 0.0;
-    for (std::size_t p = 0; p < weights_.size(); ++p)
-      mean += weights_[p] *
-              model_.lane_policy_return(cell, k, std::span(obstacles_.data() + p * span, span));
-    if (mean > best) {
-      best = mean;
-      lane = k;
-    }
-  }
-  return lane;
-}
-
-double PassageBeliefLaneRollout::value(std::span<const double> s, int, int) {
-  if (model_.is_terminal(s)) return 0.0;
-  const int cell = model_.cell_of_state(s);
-  return model_.lane_policy_return(
-      cell, lane_for(cell), s.subspan(2, static_cast<std::size_t>(2 * model_.num_obstacles())));
 }
 
 // ---- belief-level leaf -----------------------------------------------------
@@ -782,16 +730,13 @@ ScenarioInfo passage_info() {
       real_param("scan_reward", d.scan_reward, "reward of SCAN (sensor cost plus step cost)"),
       real_param("discount", d.discount, "discount factor", 1e-9, 1.0),
       int_param("max_steps", d.max_steps, "steps per run", 1),
-      choice_param("leaf", "lane",
-                   {"lane", "fo_value", "lane_path_belief", "lane_rollout", "belief_lane_rollout"},
+      choice_param("leaf", "lane", {"lane", "fo_value", "lane_path_belief", "lane_rollout"},
                    "leaf estimate: the open-loop lane value under the prior (reads only the "
                    "robot position); fo_value: the fully observed value (reads the hidden "
                    "obstacles); lane_path_belief: the lane value over the root particles "
                    "re-weighted by the episode's own history (belief-level leaf; the per-state "
                    "heuristic stays the lane value); lane_rollout: a rollout of the lane policy "
-                   "the prior picks for the robot's cell, on the state's own obstacles; "
-                   "belief_lane_rollout: the same with the lane the planning step's root "
-                   "belief picks"),
+                   "the prior picks for the robot's cell, on the state's own obstacles"),
       bool_param("backward_action", d.backward_action,
                  "add a 5th action BACKWARD (0, -1); the paper lists 4"),
   };
@@ -818,11 +763,10 @@ ScenarioInfo passage_info() {
     c.discount = p.real("discount");
     c.max_steps = static_cast<int>(p.integer("max_steps"));
     const std::string& leaf = p.string("leaf");
-    c.leaf = leaf == "fo_value"              ? PassageLeaf::fo_value
-             : leaf == "lane_path_belief"    ? PassageLeaf::lane_path_belief
-             : leaf == "lane_rollout"        ? PassageLeaf::lane_rollout
-             : leaf == "belief_lane_rollout" ? PassageLeaf::belief_lane_rollout
-                                             : PassageLeaf::lane;
+    c.leaf = leaf == "fo_value"           ? PassageLeaf::fo_value
+             : leaf == "lane_path_belief" ? PassageLeaf::lane_path_belief
+             : leaf == "lane_rollout"     ? PassageLeaf::lane_rollout
+                                          : PassageLeaf::lane;
     c.backward_action = p.boolean("backward_action");
     Passage check(c);  // reject bad combinations at configuration time
     return std::make_shared<PassageFactory>(std::move(c));

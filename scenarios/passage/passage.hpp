@@ -18,10 +18,7 @@ namespace labecop {
 // `lane_rollout` is a rollout of that same blind lane policy: it reads the
 // obstacles only through the simulation, as any rollout does, so unlike
 // `lane` it knows that a state past a move has survived it.
-// `belief_lane_rollout` rolls out the lane policy that is best for the cell
-// under the planning step's root belief instead of the prior, so the rollouts
-// follow what the agent has already learnt from its real scans.
-enum class PassageLeaf { lane, fo_value, lane_path_belief, lane_rollout, belief_lane_rollout };
+enum class PassageLeaf { lane, fo_value, lane_path_belief, lane_rollout };
 
 struct PassageConfig {
   // Free area F = [0, area_width] x [0, area_height]; outside is the border.
@@ -81,7 +78,6 @@ class Passage final : public Model {
   bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   std::unique_ptr<BeliefLeaf> make_belief_leaf() const override;
-  std::unique_ptr<StateLeaf> make_state_leaf() const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   bool has_stochastic_transitions() const override { return false; }
 
@@ -169,8 +165,6 @@ class Passage final : public Model {
   std::span<const int> lane_path(int cell, int lane) const;
   // Move ids of every (cell, slot) whose move collides for these obstacles.
   bool move_id_collides(int move_id, std::span<const double> obstacles) const;
-  // The return of the lane policy from `cell` to `lane` for these obstacles.
-  double lane_policy_return(int cell, int lane, std::span<const double> obstacles) const;
 
  private:
   struct Box {  // an axis-aligned box by centre and half-widths
@@ -228,24 +222,6 @@ class PassagePathBeliefLeaf final : public BeliefLeaf {
   // Scratch.
   std::vector<double> log_weight_, lane_sum_;
   std::vector<std::size_t> order_;
-};
-
-// `belief_lane_rollout`: per cell, the lane whose policy has the best mean
-// return over the root particles (found when a cell is first asked for),
-// rolled out on the state's own obstacles.
-class PassageBeliefLaneRollout final : public StateLeaf {
- public:
-  explicit PassageBeliefLaneRollout(const Passage& model) : model_(model) {}
-  void prepare(const ParticleBelief& root) override;
-  double value(std::span<const double> s, int a_prev, int depth) override;
-  // The lane chosen for `cell` under the prepared belief.
-  int lane_for(int cell);
-
- private:
-  const Passage& model_;
-  std::vector<double> obstacles_;  // live root particles' obstacles, row-major
-  std::vector<double> weights_;    // their normalised weights
-  std::vector<int> lane_;          // per cell; -1 until first asked for
 };
 
 ScenarioInfo passage_info();

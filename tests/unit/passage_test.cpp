@@ -903,51 +903,6 @@ TEST(Passage, LaneRolloutLeafIsTheLanePolicyOnTheStatesObstacles) {
   EXPECT_EQ(m.heuristic(make_state(4, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal), 0, 2), 0.0);
 }
 
-TEST(Passage, BeliefLaneRolloutFollowsTheRootBelief) {
-  PassageConfig c;
-  c.leaf = PassageLeaf::belief_lane_rollout;
-  const Passage m(c);
-  auto leaf = m.make_state_leaf();
-  ASSERT_NE(leaf, nullptr);
-  auto& rollout = static_cast<PassageBeliefLaneRollout&>(*leaf);
-  const int start = m.cell_of(4, 0.5);
-
-  // Every root particle has lanes 1 and 2 blocked by obstacle 1 (X = 1.5) and
-  // lane 4 by obstacle 2; lane 3 is the nearest free one: 1 LEFT, 5 FORWARD.
-  ParticleBelief root(9);
-  for (int k = 0; k < 40; ++k) root.push_back(make_state(4, 0.5, {1.5, 2.6, 4, 3, 5.5, 3}));
-  leaf->prepare(root);
-  EXPECT_EQ(m.lane_x(rollout.lane_for(start)), 3.0);
-  EXPECT_NEAR(leaf->value(root.state(0), Passage::kForward, 1), m.path_return(6, true), 1e-9);
-  // It is a rollout on the state's own obstacles: a state that blocks lane 3
-  // collides on its 3rd move (row 1.5 -> 2.5), whatever the root says.
-  const auto blocks3 = make_state(4, 0.5, {3.2, 2.6, 4, 3, 5.5, 3});
-  EXPECT_NEAR(leaf->value(blocks3, Passage::kForward, 1), m.path_return(3, false), 1e-9);
-  EXPECT_EQ(leaf->value(make_state(4, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal), 0, 2), 0.0);
-  // The per-state heuristic (no root belief) is the prior's lane rollout.
-  EXPECT_NEAR(m.heuristic(root.state(0), Passage::kForward, 1), m.path_return(5, false), 1e-9);
-
-  // Under prior particles it picks a prior-best lane (1 or 7 tie) and averages
-  // to its value: std ≈ 640, so 4 standard errors at 20000 particles ≈ 18.
-  ParticleBelief prior(9);
-  Rng rng(5);
-  std::vector<double> s(9);
-  for (int k = 0; k < 20000; ++k) {
-    m.sample_initial_state(rng, s);
-    prior.push_back(s);
-  }
-  leaf->prepare(prior);
-  const double lane_x = m.lane_x(rollout.lane_for(start));
-  EXPECT_TRUE(lane_x == 1.0 || lane_x == 7.0) << lane_x;
-  double mean = 0.0;
-  for (std::size_t i = 0; i < prior.size(); ++i) mean += leaf->value(prior.state(i), 0, 1);
-  mean /= static_cast<double>(prior.size());
-  EXPECT_NEAR(mean, m.prior_lane_value(prior.state(0)), 18.0);
-  // An empty root falls back on the prior's lane.
-  leaf->prepare(ParticleBelief(9));
-  EXPECT_EQ(rollout.lane_for(start), m.best_lane(start));
-}
-
 // Why the averaging solvers need lane_rollout (docs/results.md, Passage): along
 // the lane policy's own path, r + γ·leaf(next) must equal leaf(now) for the
 // leaf to be consistent. The rollout satisfies it exactly, particle by

@@ -37,18 +37,6 @@ class BeliefLeaf {
                        std::span<const double> observations, int depth) = 0;
 };
 
-// Optional per-state leaf estimate that depends on the planning step's root
-// belief (e.g. a rollout policy chosen under the current belief). Prepared once
-// per planning step, then asked for the value of single states; it replaces
-// Model::heuristic in every solver's LeafEstimator. Like the heuristic it must
-// be 0 for terminal states and read the state's hidden part only by simulating.
-class StateLeaf {
- public:
-  virtual ~StateLeaf() = default;
-  virtual void prepare(const ParticleBelief& root) = 0;
-  virtual double value(std::span<const double> s, int a_prev, int depth) = 0;
-};
-
 class Model {
  public:
   virtual ~Model() = default;
@@ -109,8 +97,6 @@ class Model {
 
   // Belief-level leaf (optional); nullptr when the model has none.
   virtual std::unique_ptr<BeliefLeaf> make_belief_leaf() const { return nullptr; }
-  // Root-belief-dependent state leaf (optional); nullptr: heuristic or rollout.
-  virtual std::unique_ptr<StateLeaf> make_state_leaf() const { return nullptr; }
 
   // Bounds of each observation component, for the distance discretiser's
   // normalisation. Default: unbounded (no scaling).

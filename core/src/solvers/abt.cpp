@@ -219,7 +219,6 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
   steps_left_ = steps_left;
   depth_limit_ = std::min(max_depth_, steps_left);
   leaf_.set_max_depth(depth_limit_);
-  leaf_.prepare(belief);
   if (!have_root_) {
     tree_.clear();
     tree_.add_node();

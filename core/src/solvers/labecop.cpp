@@ -184,7 +184,6 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   episode_obs_.reserve((static_cast<std::size_t>(depth_limit_) + 1) * obs_dim_);
   episode_actions_.reserve(static_cast<std::size_t>(depth_limit_) + 1);
   if (belief_leaf_) belief_leaf_->prepare(belief);
-  leaf_.prepare(belief);
 
   stats_ = PlanStats{};
   stats_.root_q.assign(static_cast<std::size_t>(num_actions_), std::nan(""));

@@ -136,7 +136,6 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
     have_root_ = true;
   }
   sampler_.prepare(belief);
-  leaf_.prepare(belief);
 
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {

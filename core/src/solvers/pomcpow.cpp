@@ -257,7 +257,6 @@ int PomcpowPlanner::plan(const ParticleBelief& belief, const Budget& budget, int
   if (belief.empty()) throw Error(ErrorCode::invalid, "pomcpow: empty belief");
   steps_left_ = std::max(steps_left, 1);
   leaf_.set_max_depth(std::min(max_depth_, steps_left_));
-  leaf_.prepare(belief);
 
   clear_tree();
   if (budget.episodes > 0) {
