@@ -33,14 +33,6 @@ target_compile_options(labecop_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic>)
 
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE LABECOP_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT LABECOP_GIT_DESCRIBE)
-  set(LABECOP_GIT_DESCRIBE "unknown")
-endif()
-
 add_subdirectory(core)
 add_subdirectory(scenarios)
 if(LABECOP_WITH_LUA)

@@ -2,7 +2,15 @@
 file(GLOB LABECOP_CORE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/src/solvers/*.cpp)
-add_library(labecop_core STATIC ${LABECOP_CORE_SOURCES})
+# git_describe() is generated on every build (see cmake/git_describe.cmake).
+set(LABECOP_GIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/git_describe.cpp)
+add_custom_target(labecop_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${LABECOP_GIT_SOURCE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/git_describe.cmake
+  BYPRODUCTS ${LABECOP_GIT_SOURCE}
+  VERBATIM)
+add_library(labecop_core STATIC ${LABECOP_CORE_SOURCES} ${LABECOP_GIT_SOURCE})
+add_dependencies(labecop_core labecop_git_describe)
 target_compile_features(labecop_core PUBLIC cxx_std_20)
 target_include_directories(labecop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(labecop_core
@@ -10,6 +18,5 @@ target_link_libraries(labecop_core
   PRIVATE tomlplusplus::tomlplusplus labecop_warnings)
 target_compile_definitions(labecop_core PRIVATE
   LABECOP_VERSION_STRING="${PROJECT_VERSION}"
-  LABECOP_GIT_DESCRIBE="${LABECOP_GIT_DESCRIBE}"
   LABECOP_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   LABECOP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

@@ -5,7 +5,6 @@
 namespace labecop {
 
 const char* version_string() { return LABECOP_VERSION_STRING; }
-const char* git_describe() { return LABECOP_GIT_DESCRIBE; }
 const char* build_type() { return LABECOP_BUILD_TYPE; }
 const char* compiler() { return LABECOP_COMPILER; }
 

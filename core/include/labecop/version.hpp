@@ -6,7 +6,7 @@
 namespace labecop {
 
 const char* version_string();  // "0.1.0"
-const char* git_describe();    // `git describe --always --dirty --tags` at configure time
+const char* git_describe();    // `git describe --always --dirty --tags` at build time
 const char* build_type();      // CMAKE_BUILD_TYPE
 const char* compiler();        // compiler id and version
 std::string host_name();       // this machine, or "unknown"
