@@ -77,6 +77,20 @@ void BM_PassageLaneHeuristic(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(m.heuristic(s, Passage::kForward, 2));
 }
 
+// The lane_rollout leaf: the prior's lane policy walked on each state's own obstacles.
+void BM_PassageLaneRollout(benchmark::State& state) {
+  PassageConfig c;
+  c.leaf = PassageLeaf::lane_rollout;
+  Passage m(c);
+  const auto dim = static_cast<std::size_t>(m.state_dim());
+  const std::vector<double> states = prior_states(m, kStates, 6);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(m.heuristic({states.data() + i * dim, dim}, Passage::kForward, 2));
+    i = (i + 1) % kStates;
+  }
+}
+
 void BM_PassageFullyObservedValue(benchmark::State& state) {
   Passage m;
   const auto dim = static_cast<std::size_t>(m.state_dim());
@@ -136,6 +150,7 @@ BENCHMARK(BM_PassageStep);
 BENCHMARK(BM_PassageObsLogDensity);
 BENCHMARK(BM_PassageObsLogDensityBatch)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PassageLaneHeuristic);
+BENCHMARK(BM_PassageLaneRollout);
 BENCHMARK(BM_PassageFullyObservedValue);
 BENCHMARK(BM_PassagePathBeliefLeaf)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PassagePathBeliefPrepare)->Arg(1000)->Unit(benchmark::kMicrosecond);
