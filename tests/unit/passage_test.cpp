@@ -932,7 +932,7 @@ TEST(Passage, LaneRolloutIsConsistentAlongItsPathTheLaneValueIsNot) {
     lane_ahead += (r.reward + lane.discount() * lane.heuristic(next, Passage::kForward, 2)) / n;
   }
   // V_lane(1, 1.5) is exact; the one-step value has MC error ≈ 640 / √n ≈ 5.
-  EXPECT_NEAR(lane_now, lane.lane_value(lane.cell_of(1.0, 1.5), 0), 1e-9);
+  EXPECT_NEAR(lane_now, lane.lane_value(lane.cell_of(1.0, 1.5), lane_of_x(lane, 1.0)), 1e-9);
   std::printf("lane leaf at (1, 1.5): %.1f now, %.1f one step ahead\n", lane_now, lane_ahead);
   EXPECT_LT(lane_ahead, lane_now - 150.0);
 }
