@@ -1,7 +1,6 @@
 # The engine: models, beliefs, solvers, simulator, experiments, configuration.
-file(GLOB LABECOP_CORE_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/solvers/*.cpp)
+# Every .cpp under src/ (one folder per concern: config/, experiment/, solvers/, ...).
+file(GLOB_RECURSE LABECOP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # git_describe() is generated on every build (see cmake/git_describe.cmake).
 set(LABECOP_GIT_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/git_describe.cpp)
 add_custom_target(labecop_git_describe
@@ -14,7 +13,7 @@ add_dependencies(labecop_core labecop_git_describe)
 target_compile_features(labecop_core PUBLIC cxx_std_20)
 target_include_directories(labecop_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(labecop_core
-  PUBLIC Threads::Threads
+  PUBLIC Threads::Threads nlohmann_json::nlohmann_json
   PRIVATE tomlplusplus::tomlplusplus labecop_warnings)
 target_compile_definitions(labecop_core PRIVATE
   LABECOP_VERSION_STRING="${PROJECT_VERSION}"

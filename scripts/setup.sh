@@ -3,6 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config git
           libeigen3-dev libode-dev libfcl-dev libtomlplusplus-dev liblua5.4-dev
+          nlohmann-json3-dev libcli11-dev libfmt-dev
           googletest libgtest-dev libbenchmark-dev python3)
 missing=()
 for p in "${packages[@]}"; do
