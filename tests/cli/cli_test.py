@@ -107,6 +107,39 @@ def case_usage():
     require(p.stdout.startswith("labecop-cli 0."), "version line", p)
 
 
+def case_usage_numbers():
+    # Numbers on the command line are checked for their type's range, not wrapped or clamped.
+    tiny = write("tiny.toml", TINY)
+    for flag, value, says in (("--runs", "99999999999999999999", "--runs is at most 9223372036854775807"),
+                              ("--runs", "-1", "--runs needs a whole number of 0 or more"),
+                              ("--seed", "-1", "--seed needs a whole number of 0 or more"),
+                              ("--seed", "18446744073709551616", "--seed is at most 18446744073709551615"),
+                              ("--threads", "1.5", "--threads needs a whole number"),
+                              ("--episodes", "0x10", "--episodes needs a whole number"),
+                              ("--time", "nan", "--time needs a number of seconds"),
+                              ("--time", "1e999", "--time needs a number of seconds")):
+        p = run("check", tiny, flag, value, expect=2)
+        require(f"labecop-cli: {says}, got '{value}'" in p.stderr and "usage: labecop-cli" in p.stderr,
+                f"{flag} {value} is a usage error", p)
+    p = run("check", tiny, "--print-effective", "--runs=010", expect=0)
+    require("runs = 10\n" in p.stdout, "a leading zero is decimal, not octal", p)
+
+
+def case_table_non_ascii():
+    # Columns are padded by display width, so a non-ASCII label keeps the table aligned.
+    two = write("alpha.toml", TINY.replace('c = 20.0\n', 'c = 20.0\nlabel = "labecop-α"\n\n[[solver]]\n'
+                                           'name = "labecop"\nlabel = "b"\nc = 5.0\n'))
+    p = run(two, "--format", "table", expect=0)
+    lines = p.stdout.splitlines()
+    require(lines[0].startswith("model light_dark_1d"), "model line", p)
+    table = lines[1:]
+    require(len(table) == 3 and table[1].startswith("labecop-α  ") and table[2].startswith("b  "),
+            "header and one row per solver", p)
+    require(len({len(line) for line in table}) == 1, "every line equally wide in characters", p)
+    runs_end = {line.index("runs") + 4 for line in table[:1]} | {line.index(" 3 ") + 2 for line in table[1:]}
+    require(len(runs_end) == 1, "the runs column lines up", p)
+
+
 def case_list():
     p = run("list", expect=0)
     require("light_dark_1d" in p.stdout and "labecop" in p.stdout, "names listed", p)
