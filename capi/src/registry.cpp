@@ -1,8 +1,9 @@
 // The process-wide registry behind the C ABI, and its JSON listing.
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "internal.hpp"
-#include "labecop/json.hpp"
+#include "labecop/json_number.hpp"
 #include "labecop/scenarios.hpp"
 
 #if defined(LABECOP_WITH_LUA) && __has_include("labecop/lua_model.hpp")
@@ -27,6 +28,9 @@ const labecop::Registry& registry() {
 
 namespace {
 
+// ordered_json keeps the keys in the order they are written, as they always were.
+using Json = nlohmann::ordered_json;
+
 const char* type_key(labecop::ParamType t) {
   switch (t) {
     case labecop::ParamType::real:
@@ -43,58 +47,64 @@ const char* type_key(labecop::ParamType t) {
   return "?";
 }
 
-void write_bound(labecop::JsonWriter& w, const labecop::ParamSpec& s, double bound) {
+// labecop's one encoding of a double (infinities as "inf", "-inf"), ordered.
+Json number_json(double x) { return Json(labecop::json_number(x)); }
+
+bool is_numeric(labecop::ParamType t) {
+  return t == labecop::ParamType::real || t == labecop::ParamType::integer ||
+         t == labecop::ParamType::real_list;
+}
+
+Json bound_json(const labecop::ParamSpec& s, double bound) {
+  if (!is_numeric(s.type)) return nullptr;
   // Integer parameters keep their bounds as doubles; the int64 limits mean "none".
   const bool none =
       std::isinf(bound) || (s.type == labecop::ParamType::integer && std::abs(bound) >= 9.2e18);
-  if (none)
-    w.null();
-  else if (s.type == labecop::ParamType::integer)
-    w.value(static_cast<std::int64_t>(bound));
-  else
-    w.value(bound);
+  if (none) return nullptr;
+  if (s.type == labecop::ParamType::integer) return static_cast<std::int64_t>(bound);
+  return number_json(bound);
 }
 
-void write_params(labecop::JsonWriter& w, const labecop::ParamTable& table) {
-  w.begin_array();
+Json default_json(const labecop::ParamValue& value) {
+  return std::visit(
+      [](const auto& x) -> Json {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, std::vector<double>>) {
+          Json list = Json::array();
+          for (double d : x) list.push_back(number_json(d));
+          return list;
+        } else if constexpr (std::is_same_v<T, double>) {
+          return number_json(x);
+        } else {
+          return x;
+        }
+      },
+      value);
+}
+
+Json params_json(const labecop::ParamTable& table) {
+  Json params = Json::array();
   for (const auto& s : table) {
-    w.begin_object().key("name").value(s.name).key("type").value(type_key(s.type));
-    w.key("default");
-    std::visit(
-        [&w](const auto& x) {
-          using T = std::decay_t<decltype(x)>;
-          if constexpr (std::is_same_v<T, std::vector<double>>) {
-            w.begin_array();
-            for (double d : x) w.value(d);
-            w.end_array();
-          } else if constexpr (std::is_same_v<T, double>) {
-            // JSON has no infinity; "inf" is also how TOML writes it.
-            if (std::isinf(x)) w.value(x > 0 ? "inf" : "-inf");
-            else w.value(x);
-          } else {
-            w.value(x);
-          }
-        },
-        s.default_value);
-    w.key("doc").value(s.doc);
-    const bool numeric = s.type == labecop::ParamType::real ||
-                         s.type == labecop::ParamType::integer ||
-                         s.type == labecop::ParamType::real_list;
-    w.key("min");
-    if (numeric)
-      write_bound(w, s, s.min);
-    else
-      w.null();
-    w.key("max");
-    if (numeric)
-      write_bound(w, s, s.max);
-    else
-      w.null();
-    w.key("choices").begin_array();
-    for (const auto& c : s.choices) w.value(c);
-    w.end_array().end_object();
+    Json p;
+    p["name"] = s.name;
+    p["type"] = type_key(s.type);
+    p["default"] = default_json(s.default_value);
+    p["doc"] = s.doc;
+    p["min"] = bound_json(s, s.min);
+    p["max"] = bound_json(s, s.max);
+    p["choices"] = s.choices;
+    params.push_back(std::move(p));
   }
-  w.end_array();
+  return params;
+}
+
+// A scenario's or a solver's entry: its name, doc and parameters.
+template <class Entry>
+Json entries_json(const std::vector<Entry>& entries) {
+  Json list = Json::array();
+  for (const auto& e : entries)
+    list.push_back({{"name", e.name}, {"doc", e.doc}, {"params", params_json(e.params)}});
+  return list;
 }
 
 }  // namespace
@@ -106,30 +116,16 @@ using namespace lbc_detail;
 extern "C" LBC_API int lbc_registry_json(char* buf, size_t capacity, size_t* needed) {
   return guard([&] {
     const labecop::Registry& r = registry();
-    labecop::JsonWriter w;
-    w.begin_object()
-        .key("version")
-        .value(LBC_VERSION_STRING)
-        .key("abi")
-        .value(LBC_ABI_VERSION)
-        .key("scenarios")
-        .begin_array();
-    for (const auto& s : r.scenarios()) {
-      w.begin_object().key("name").value(s.name).key("doc").value(s.doc).key("params");
-      write_params(w, s.params);
-      w.end_object();
-    }
-    w.end_array().key("solvers").begin_array();
-    for (const auto& s : r.solvers()) {
-      w.begin_object().key("name").value(s.name).key("doc").value(s.doc).key("params");
-      write_params(w, s.params);
-      w.end_object();
-    }
-    w.end_array().key("script_models").begin_object();
     const labecop::ScriptLoader* loader = r.script_loader();
-    w.key("available").value(loader != nullptr).key("options");
-    write_params(w, loader ? loader->options : labecop::ParamTable{});
-    w.end_object().end_object();
-    return copy_text(w.str(), buf, capacity, needed);
+    Json j;
+    j["version"] = LBC_VERSION_STRING;
+    j["abi"] = LBC_ABI_VERSION;
+    j["scenarios"] = entries_json(r.scenarios());
+    j["solvers"] = entries_json(r.solvers());
+    j["script_models"] = {
+        {"available", loader != nullptr},
+        {"options", params_json(loader ? loader->options : labecop::ParamTable{})}};
+    // Docs come from C++ and Lua sources; a stray invalid byte must not fail the listing.
+    return copy_text(j.dump(-1, ' ', false, Json::error_handler_t::replace), buf, capacity, needed);
   });
 }
