@@ -29,7 +29,7 @@ Int parse_whole_number(const std::string& flag, const std::string& text) {
   if (status == std::errc::result_out_of_range)
     throw CLI::ValidationError(
         fmt::format("{} is at most {}, got '{}'", flag, std::numeric_limits<Int>::max(), text));
-  if (status != std::errc{} || stop != end || text[0] == '+')
+  if (status != std::errc{} || stop != end)
     throw CLI::ValidationError(flag + " needs a whole number, got '" + text + "'");
   return value;
 }
@@ -117,31 +117,6 @@ void add_output_options(CLI::App& command, RunOptions& o) {
   command.add_flag("--progress", o.progress, "progress on stderr even when it is not a terminal");
 }
 
-}  // namespace
-
-void add_format_option(CLI::App& command, std::string& format,
-                       const std::vector<std::string>& formats, const std::string& help) {
-  std::string names;
-  for (std::size_t i = 0; i < formats.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == formats.size() ? " or " : ", ") + formats[i];
-  command.add_option("--format", format, help)
-      ->type_name("F")
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
-      ->each([formats, names](const std::string& f) {
-        if (std::find(formats.begin(), formats.end(), f) == formats.end())
-          throw CLI::ValidationError("must be " + names + ", got '" + f + "'");
-      });
-}
-
-void add_run_options(CLI::App& command, RunOptions& o) {
-  command.add_option("FILE.toml", o.file, "the experiment file")->type_name("")->required();
-  add_budget_options(command, o);
-  add_selection_options(command, o);
-  add_output_options(command, o);
-}
-
-namespace {
-
 // Opens o.file into *out (NULL or an experiment to free when it fails) and
 // applies the options, returning the first status that is not LBC_OK.
 int open_experiment(const RunOptions& o, lbc_experiment** out) {
@@ -169,6 +144,27 @@ int open_experiment(const RunOptions& o, lbc_experiment** out) {
 }
 
 }  // namespace
+
+void add_format_option(CLI::App& command, std::string& format,
+                       const std::vector<std::string>& formats, const std::string& help) {
+  std::string names;
+  for (std::size_t i = 0; i < formats.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == formats.size() ? " or " : ", ") + formats[i];
+  command.add_option("--format", format, help)
+      ->type_name("F")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast)
+      ->each([formats, names](const std::string& f) {
+        if (std::find(formats.begin(), formats.end(), f) == formats.end())
+          throw CLI::ValidationError("must be " + names + ", got '" + f + "'");
+      });
+}
+
+void add_run_options(CLI::App& command, RunOptions& o) {
+  command.add_option("FILE.toml", o.file, "the experiment file")->type_name("")->required();
+  add_budget_options(command, o);
+  add_selection_options(command, o);
+  add_output_options(command, o);
+}
 
 int with_experiment(const RunOptions& options, const std::function<int(lbc_experiment*)>& body) {
   lbc_experiment* e = nullptr;
