@@ -1,7 +1,6 @@
-// Experiments of the C ABI: a TOML file, overrides, and the runner.
-#include <charconv>
-#include <cmath>
-#include <cstdio>
+// Experiments of the C ABI. The handle's flow: open (the file is read once),
+// collect overrides (each parsed once, here, into a typed value), load once
+// (on the first call that needs the plan; a later override loads again), run.
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -14,35 +13,33 @@ using namespace lbc_detail;
 
 namespace {
 
-labecop::ConfigInput input_of(const lbc_experiment* e) {
-  return labecop::ConfigInput{e->path, e->text, e->overrides};
-}
-
-// Validates; keeps the rendered diagnostics for lbc_experiment_report.
+// Validates; keeps the rendered diagnostics for lbc_experiment_report, and
+// the plan when there is no problem.
 labecop::ConfigCheck validate(lbc_experiment* e, bool deep) {
-  labecop::ConfigCheck check = labecop::check_experiment(registry(), input_of(e), deep);
+  labecop::ConfigCheck check = labecop::check_experiment(
+      registry(), labecop::ConfigInput{e->path, e->text, e->overrides}, deep);
   e->report = check.render(true);
+  if (check.plan) e->plan = *check.plan;
   return check;
 }
 
-labecop::ExperimentPlan load(lbc_experiment* e) {
-  labecop::ConfigCheck check = validate(e, false);
-  if (!check.ok()) labecop::throw_config_error(check);
-  return std::move(*check.plan);
+const labecop::ExperimentPlan& loaded_plan(lbc_experiment* e) {
+  if (!e->plan) {
+    const labecop::ConfigCheck check = validate(e, false);
+    if (!check.ok()) labecop::throw_config_error(check);
+  }
+  return *e->plan;
 }
 
-int add_override(lbc_experiment* e, const char* key, const std::string& value, const char* origin) {
-  e->overrides.push_back(labecop::Override{key, value, origin});
+int add_override(lbc_experiment* e, labecop::Override o) {
+  e->overrides.push_back(std::move(o));
+  e->plan.reset();
   return LBC_OK;
 }
 
-std::string number_text(double x) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  std::string s(buf, res.ptr);
-  // TOML reals need a '.' or an exponent; "inf"/"nan" are TOML words already.
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
+template <class T>
+int add_override(lbc_experiment* e, const char* key, T value, const char* origin) {
+  return add_override(e, labecop::Override{key, labecop::ConfigValue(value), origin});
 }
 
 }  // namespace
@@ -55,10 +52,8 @@ LBC_API int lbc_experiment_open(lbc_experiment** out, const char* toml_path) {
     *out = nullptr;
     if (!toml_path) return invalid("lbc_experiment_open: toml_path is NULL");
     std::ifstream in(toml_path, std::ios::binary);
-    if (!in) {
-      std::ifstream probe(toml_path);
+    if (!in)
       return set_error(LBC_ENOTFOUND, std::string("cannot open '") + toml_path + "'", toml_path);
-    }
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad())
@@ -91,8 +86,7 @@ LBC_API int lbc_experiment_set(lbc_experiment* experiment, const char* key_equal
   return guard([&] {
     if (!experiment || !key_equals_value)
       return invalid("lbc_experiment_set: experiment or text is NULL");
-    experiment->overrides.push_back(labecop::parse_override(key_equals_value));
-    return LBC_OK;
+    return add_override(experiment, labecop::parse_override(key_equals_value));
   });
 }
 
@@ -108,9 +102,8 @@ LBC_API int lbc_experiment_select_solver(lbc_experiment* experiment, const char*
 LBC_API int lbc_experiment_set_output(lbc_experiment* experiment, const char* path) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_output: experiment is NULL");
-    experiment->overrides.push_back(
-        labecop::string_override("experiment.output", path ? path : "", "--out"));
-    return LBC_OK;
+    return add_override(experiment,
+                        labecop::string_override("experiment.output", path ? path : "", "--out"));
   });
 }
 
@@ -134,43 +127,42 @@ LBC_API int lbc_experiment_set_trace(lbc_experiment* experiment, const char* pat
 LBC_API int lbc_experiment_set_threads(lbc_experiment* experiment, int64_t threads) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_threads: experiment is NULL");
-    return add_override(experiment, "experiment.threads", std::to_string(threads), "--threads");
+    return add_override(experiment, "experiment.threads", threads, "--threads");
   });
 }
 
 LBC_API int lbc_experiment_set_runs(lbc_experiment* experiment, int64_t runs) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_runs: experiment is NULL");
-    return add_override(experiment, "experiment.runs", std::to_string(runs), "--runs");
+    return add_override(experiment, "experiment.runs", runs, "--runs");
   });
 }
 
 LBC_API int lbc_experiment_set_seed(lbc_experiment* experiment, uint64_t seed) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_seed: experiment is NULL");
-    return add_override(experiment, "experiment.seed", std::to_string(seed), "--seed");
+    return add_override(experiment, "experiment.seed", seed, "--seed");
   });
 }
 
 LBC_API int lbc_experiment_set_max_steps(lbc_experiment* experiment, int64_t max_steps) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_max_steps: experiment is NULL");
-    return add_override(experiment, "experiment.max_steps", std::to_string(max_steps),
-                        "--max-steps");
+    return add_override(experiment, "experiment.max_steps", max_steps, "--max-steps");
   });
 }
 
 LBC_API int lbc_experiment_set_episodes(lbc_experiment* experiment, int64_t episodes) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_episodes: experiment is NULL");
-    return add_override(experiment, "planning.episodes", std::to_string(episodes), "--episodes");
+    return add_override(experiment, "planning.episodes", episodes, "--episodes");
   });
 }
 
 LBC_API int lbc_experiment_set_time(lbc_experiment* experiment, double time_s) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_set_time: experiment is NULL");
-    return add_override(experiment, "planning.time_s", number_text(time_s), "--time");
+    return add_override(experiment, "planning.time_s", time_s, "--time");
   });
 }
 
@@ -205,7 +197,7 @@ LBC_API int lbc_experiment_effective_config(lbc_experiment* experiment, char* bu
                                             size_t* needed) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_effective_config: experiment is NULL");
-    return copy_text(load(experiment).effective_toml(), buf, capacity, needed);
+    return copy_text(loaded_plan(experiment).effective_toml(), buf, capacity, needed);
   });
 }
 
@@ -214,7 +206,7 @@ LBC_API int lbc_experiment_run(lbc_experiment* experiment, lbc_progress_fn progr
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_run: experiment is NULL");
     experiment->result.reset();
-    experiment->plan = load(experiment);
+    const labecop::ExperimentPlan& plan = loaded_plan(experiment);
     experiment->cancel = false;
     labecop::RunOptions options;
     options.solvers = experiment->solvers;
@@ -241,9 +233,9 @@ LBC_API int lbc_experiment_run(lbc_experiment* experiment, lbc_progress_fn progr
     }
     if (log_enabled(LBC_LOG_INFO))
       log(LBC_LOG_INFO, "experiment " + experiment->path + ": " +
-                            std::to_string(experiment->plan->points.size()) + " point(s), " +
-                            std::to_string(experiment->plan->base.solvers.size()) + " solver(s)");
-    experiment->result = labecop::run_experiment(registry(), *experiment->plan, options);
+                            std::to_string(plan.points.size()) + " point(s), " +
+                            std::to_string(plan.base.solvers.size()) + " solver(s)");
+    experiment->result = labecop::run_experiment(registry(), plan, options);
     const labecop::ExperimentResult& r = *experiment->result;
     if (r.failed_runs > 0 && log_enabled(LBC_LOG_WARNING))
       log(LBC_LOG_WARNING,

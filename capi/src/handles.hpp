@@ -51,6 +51,6 @@ struct lbc_experiment {
   std::string command_line;
   std::atomic<bool> cancel{false};
   std::string report;                           // rendered diagnostics of the last validation
-  std::optional<labecop::ExperimentPlan> plan;  // of the last run
+  std::optional<labecop::ExperimentPlan> plan;  // loaded once; an override clears it
   std::optional<labecop::ExperimentResult> result;
 };

@@ -1,10 +1,11 @@
 // Experiment files (TOML): loading against a schema, overrides, sweeps and the
-// effective configuration. The schema is docs/interfaces.md's; every key is
-// checked and every problem is reported as `file:line:column: error: ...`.
-// toml++ stays inside config.cpp: nothing here depends on it.
+// effective configuration. Every key is checked and every problem is reported
+// as `file:line:column: error: ...`. The implementation is core/src/config/;
+// toml++ stays inside it: nothing here depends on it.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,21 +15,47 @@
 
 namespace labecop {
 
-// One `KEY=VALUE` override, applied by dotted path before validation. The
-// value is TOML text (`0.5`, `"grid"`, `[1, 2]`, `{ kind = "grid" }`); text
-// that does not parse as TOML is taken as a plain string. `solver.<label>.x`
-// addresses the [[solver]] entry with that label (or name). `origin` is what
-// error messages cite instead of a file position ("--set", "--runs", ...).
+namespace config_detail {
+struct CNode;  // the loader's own tree node (core/src/config/toml_tree.hpp)
+}
+
+// One configuration value, parsed once where it enters (the command line, the
+// C ABI) and carried as a value to the node it replaces. `text()` is the value
+// as the user wrote it, kept only so that errors can cite it.
+class ConfigValue {
+ public:
+  // TOML value text (`0.5`, `"grid"`, `[1, 2]`, `{ kind = "grid" }`); text
+  // that is not TOML is taken as a plain string (so `model.scenario=tiger` works).
+  static ConfigValue parse(const std::string& text);
+  explicit ConfigValue(std::int64_t x);
+  explicit ConfigValue(std::uint64_t x);
+  explicit ConfigValue(double x);
+  explicit ConfigValue(const std::string& s);
+
+  const std::string& text() const { return text_; }
+  const config_detail::CNode& node() const { return *node_; }
+
+ private:
+  ConfigValue(std::shared_ptr<const config_detail::CNode> node, std::string text);
+  std::shared_ptr<const config_detail::CNode> node_;
+  std::string text_;
+};
+
+// One `KEY=VALUE` override, applied by dotted path before validation.
+// `solver.<label>.x` addresses the [[solver]] entry with that label (or name).
+// `origin` is what error messages cite instead of a file position ("--set",
+// "--runs", ...).
 struct Override {
   std::string key;
-  std::string value;
+  ConfigValue value;
   std::string origin = "--set";
 };
 
-// Splits "KEY=VALUE"; throws Error(invalid) when there is no '=' or no key.
+// Splits "KEY=VALUE" and parses VALUE; throws Error(invalid) when there is no
+// '=' or no key.
 Override parse_override(const std::string& key_equals_value, std::string origin = "--set");
 
-// An override whose value is the given text as a TOML string (for --out).
+// An override whose value is the given text as a string (for --out).
 Override string_override(std::string key, const std::string& text, std::string origin);
 
 // One problem found in a configuration.
@@ -151,7 +178,8 @@ Params parse_params_toml(const std::string& text, const ParamTable& table,
 // taken, with numbers, booleans, strings and arrays of numbers as values.
 Params parse_free_params_toml(const std::string& text, const std::string& where);
 
-// Edit distance (optimal string alignment: a swap of neighbours is one edit), for "did you mean" suggestions.
+// Edit distance (optimal string alignment: a swap of neighbours is one edit), for "did you mean"
+// suggestions.
 std::size_t edit_distance(const std::string& a, const std::string& b);
 // The candidate nearest to `word` when it is close enough to be a likely typo.
 std::optional<std::string> closest_name(const std::string& word,

@@ -1,0 +1,75 @@
+#include "schema.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "diagnostics.hpp"
+
+namespace labecop::config_detail {
+
+const std::vector<std::string> kRootKeys = {"schema",   "model",      "solver",
+                                            "planning", "experiment", "sweep"};
+
+const ParamTable& planning_table() {
+  static const ParamTable t = {
+      real_param("time_s", 1.0, "wall-clock planning budget per step in seconds; 0 = none", 0.0,
+                 1e9),
+      int_param("episodes", 0, "episode (simulation) budget per step; 0 = none", 0),
+      int_param("particles", 1000, "particles of the SIR belief filter", 1, 100000000),
+  };
+  return t;
+}
+
+const ParamTable& experiment_table() {
+  static const ParamTable t = {
+      int_param("runs", 100, "number of runs (episodes of the real problem) per solver", 1,
+                1000000000),
+      int_param("seed", 1, "experiment seed; run i uses derive_seed(seed, i)", 0),
+      int_param("threads", 0, "worker threads; 0 = all cores", 0, 4096),
+      int_param("max_steps", 0, "steps per run; 0 = the model's default", 0,
+                std::numeric_limits<int>::max()),
+      string_param("output", "", "per-run result file (.jsonl or .csv); empty = none"),
+  };
+  return t;
+}
+
+namespace {
+
+std::vector<std::string> names_of(const ParamTable& t) {
+  std::vector<std::string> out;
+  for (const auto& s : t) out.push_back(s.name);
+  return out;
+}
+
+// Where a key that is misplaced belongs, for a hint.
+std::string home_of(const std::string& key, const std::string& here) {
+  struct Home {
+    const char* section;
+    std::vector<std::string> keys;
+  };
+  static const std::vector<Home> homes = {
+      {"[planning]", names_of(planning_table())},
+      {"[experiment]", names_of(experiment_table())},
+      {"[model]", {"scenario", "script", "params"}},
+      {"[[solver]]", {"name", "label"}},
+      {"[[sweep]]", {"key", "values"}},
+  };
+  for (const auto& h : homes)
+    if (h.section != here && std::find(h.keys.begin(), h.keys.end(), key) != h.keys.end())
+      return h.section;
+  return {};
+}
+
+}  // namespace
+
+std::string unknown_key_message(const std::string& key, const std::string& where,
+                                const std::vector<std::string>& valid) {
+  std::string msg = "unknown key '" + key + "' in " + where;
+  if (auto guess = closest_name(key, valid)) msg += "; did you mean '" + *guess + "'?";
+  const std::string home = home_of(key, where);
+  if (!home.empty()) msg += "; '" + key + "' belongs in " + home;
+  msg += " (valid keys: " + quoted_list(valid) + ")";
+  return msg;
+}
+
+}  // namespace labecop::config_detail

@@ -1,0 +1,128 @@
+// toml++ → the loader's tree (the only file that sees toml++).
+#include "toml_tree.hpp"
+
+#include <toml++/toml.h>
+
+namespace labecop::config_detail {
+
+const CEntry* CNode::find(const std::string& key) const {
+  for (const auto& e : entries)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+CEntry* CNode::find(const std::string& key) {
+  for (auto& e : entries)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+std::string type_phrase(const CNode& n) {
+  switch (n.kind) {
+    case CNode::Kind::table:
+      return "a table";
+    case CNode::Kind::array:
+      return "an array";
+    case CNode::Kind::string:
+      return "a string";
+    case CNode::Kind::integer:
+      return "an integer";
+    case CNode::Kind::real:
+      return "a floating-point number";
+    case CNode::Kind::boolean:
+      return "a boolean";
+    case CNode::Kind::other:
+      return "a " + n.str;
+  }
+  return "?";
+}
+
+void set_loc_recursive(CNode& n, const Loc& loc) {
+  n.loc = loc;
+  for (auto& e : n.entries) {
+    e.key_loc = loc;
+    set_loc_recursive(e.value, loc);
+  }
+  for (auto& i : n.items) set_loc_recursive(i, loc);
+}
+
+namespace {
+
+Loc loc_of(const toml::source_region& r, const std::shared_ptr<const std::string>& file) {
+  return Loc{file, static_cast<int>(r.begin.line), static_cast<int>(r.begin.column), {}};
+}
+
+CNode other(const char* type_name) {
+  CNode out;
+  out.kind = CNode::Kind::other;
+  out.str = type_name;
+  return out;
+}
+
+CNode convert(const toml::node& n, const std::shared_ptr<const std::string>& file) {
+  CNode out;
+  switch (n.type()) {
+    case toml::node_type::table:
+      out.kind = CNode::Kind::table;
+      for (auto&& [k, v] : *n.as_table())
+        out.entries.push_back(
+            CEntry{std::string(k.str()), loc_of(k.source(), file), convert(v, file)});
+      break;
+    case toml::node_type::array:
+      out.kind = CNode::Kind::array;
+      for (const auto& item : *n.as_array()) out.items.push_back(convert(item, file));
+      break;
+    case toml::node_type::string:
+      out.kind = CNode::Kind::string;
+      out.str = n.as_string()->get();
+      break;
+    case toml::node_type::integer:
+      out.kind = CNode::Kind::integer;
+      out.integer = n.as_integer()->get();
+      break;
+    case toml::node_type::floating_point:
+      out.kind = CNode::Kind::real;
+      out.real = n.as_floating_point()->get();
+      break;
+    case toml::node_type::boolean:
+      out.kind = CNode::Kind::boolean;
+      out.boolean = n.as_boolean()->get();
+      break;
+    case toml::node_type::date:
+      out = other("date");
+      break;
+    case toml::node_type::time:
+      out = other("time");
+      break;
+    case toml::node_type::date_time:
+      out = other("date-time");
+      break;
+    case toml::node_type::none:
+      out = other("nothing");
+      break;
+  }
+  out.loc = loc_of(n.source(), file);
+  return out;
+}
+
+}  // namespace
+
+CNode parse_toml_document(const std::string& text, const std::shared_ptr<const std::string>& file) {
+  try {
+    const toml::table parsed = toml::parse(text, std::string_view(*file));
+    return convert(parsed, file);
+  } catch (const toml::parse_error& e) {
+    throw TomlSyntaxError{loc_of(e.source(), file), std::string(e.description())};
+  }
+}
+
+std::optional<CNode> parse_toml_value(const std::string& text) {
+  try {
+    const toml::table parsed = toml::parse("v = " + text, std::string_view("--set"));
+    return convert(*parsed.get("v"), nullptr);
+  } catch (const toml::parse_error&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace labecop::config_detail
