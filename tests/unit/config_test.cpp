@@ -198,8 +198,8 @@ name = "magicsolver"
     EXPECT_EQ(msg, path +
                        ":2:12: error: unknown scenario 'light_drak_1d'; did you mean "
                        "'light_dark_1d'? (valid scenarios: " +
-                       join_names(scenario_names) + ")\n" +
-                       path + ":4:8: error: unknown solver 'magicsolver' (valid solvers: " +
+                       join_names(scenario_names) + ")\n" + path +
+                       ":4:8: error: unknown solver 'magicsolver' (valid solvers: " +
                        join_names(solver_names) + ")");
   }
 }
@@ -480,4 +480,41 @@ TEST_F(ConfigTest, ErrorListIsCapped) {
   EXPECT_EQ(c.diagnostics.size(), kMaxConfigErrors);
   EXPECT_TRUE(c.truncated);
   EXPECT_NE(c.render(false).find("(more errors not shown; fix these first)"), std::string::npos);
+}
+
+// The typed setters of the C ABI (--time, --runs, --seed, ...) give a value,
+// not text: it reaches the configuration as it was given, and its problems
+// are cited and worded as those of the same value written as text.
+TEST_F(ConfigTest, TypedOverridesCarryTheirValueAndCiteLikeText) {
+  const std::string path = write("ok.toml", kValid);
+  const ExperimentPlan plan = load_experiment(
+      registry_, {path,
+                  std::nullopt,
+                  {Override{"planning.time_s", ConfigValue(0.1 + 0.2), "--time"},
+                   Override{"experiment.runs", ConfigValue(std::int64_t{7}), "--runs"},
+                   Override{"experiment.seed", ConfigValue(std::uint64_t{42}), "--seed"}}});
+  EXPECT_EQ(plan.points[0].planning.time_s, 0.1 + 0.2);
+  EXPECT_EQ(plan.points[0].experiment.runs, 7);
+  EXPECT_EQ(plan.points[0].experiment.seed, 42u);
+
+  const auto typed = texts(check(
+      path,
+      {Override{"planning.time_s", ConfigValue(-1.0), "--time"},
+       Override{"experiment.runs", ConfigValue(std::int64_t{0}), "--runs"},
+       Override{"experiment.seed", ConfigValue(std::uint64_t{18446744073709551615u}), "--seed"}}));
+  const auto as_text =
+      texts(check(path, {parse_override("planning.time_s=-1.0", "--time"),
+                         parse_override("experiment.runs=0", "--runs"),
+                         parse_override("experiment.seed=18446744073709551615", "--seed")}));
+  ASSERT_EQ(typed.size(), 3u);
+  EXPECT_EQ(typed, as_text);
+  EXPECT_EQ(typed[0].rfind("--time -1.0: error: ", 0), 0u) << typed[0];
+  EXPECT_EQ(typed[1].rfind("--runs 0: error: ", 0), 0u) << typed[1];
+  EXPECT_EQ(typed[2],
+            "--seed 18446744073709551615: error: 'seed' in [experiment] must be an integer, got "
+            "a string (\"18446744073709551615\"; write numbers and booleans without quotes)");
+
+  EXPECT_EQ(ConfigValue(3.0).text(), "3.0");
+  EXPECT_EQ(ConfigValue(std::string("a b")).text(), "\"a b\"");
+  EXPECT_EQ(ConfigValue::parse("grid").text(), "grid");
 }
