@@ -108,13 +108,13 @@ function model.step(s, a, rng)
   return next_x, rng:normal(next_x, sigma(next_x)), -1.0, false
 end
 
-function model.obs_log_likelihood(s_next, a, o)
+function model.obs_log_density(s_next, a, o)
   local x = s_next[1]
   if a == DECLARE or x == terminal then return 0.0 end
   return gaussian_log_density(o[1], x)
 end
 
-function model.obs_log_likelihood_batch(states, a, o, out)
+function model.obs_log_density_batch(states, a, o, out)
   local n = #states
   if a == DECLARE then
     for i = 1, n do out[i] = 0.0 end
@@ -134,7 +134,7 @@ function model.obs_log_likelihood_batch(states, a, o, out)
 end
 
 -- The observation is Gaussian around s' (LABECOP caches this prediction per
--- stored state instead of calling obs_log_likelihood in its hot loop).
+-- stored state instead of calling obs_log_density in its hot loop).
 function model.predict_gaussian_observation(s_next, a)
   local x = s_next[1]
   if a == DECLARE or x == terminal then return nil end

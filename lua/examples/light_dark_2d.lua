@@ -88,12 +88,12 @@ function model.predict_gaussian_observation(s_next, a)
   return out_mean, out_std
 end
 
-function model.obs_log_likelihood(s_next, a, o)
+function model.obs_log_density(s_next, a, o)
   if a == DECLARE or s_next[1] == TERMINAL then return 0.0 end
   return log_density(o[1], o[2], s_next[1], s_next[2])
 end
 
-function model.obs_log_likelihood_batch(states, a, o, out)
+function model.obs_log_density_batch(states, a, o, out)
   local n = #states
   if a == DECLARE then
     for i = 1, n do out[i] = 0.0 end

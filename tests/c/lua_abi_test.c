@@ -39,7 +39,7 @@ static const char* kScript =
     "  if a == 2 then while true do end end\n"
     "  return s[1] + 1, rng:normal(s[1] + 1, 1), -1, false\n"
     "end\n"
-    "function M.obs_log_likelihood(s, a, o) return -0.5 * (o[1] - s[1])^2 end\n"
+    "function M.obs_log_density(s, a, o) return -0.5 * (o[1] - s[1])^2 end\n"
     "return M\n";
 
 static void test_script_text(void) {

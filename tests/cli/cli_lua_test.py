@@ -39,7 +39,7 @@ function M.initial_state(rng) return 0 end
 function M.step(s, a, rng)
   return s[1] + undefined_value.x, 0, -1, false
 end
-function M.obs_log_likelihood(s, a, o) return 0 end
+function M.obs_log_density(s, a, o) return 0 end
 return M
 """
 

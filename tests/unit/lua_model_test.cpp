@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include "labecop/error.hpp"
@@ -293,7 +295,7 @@ function M.step(s, a, rng)
   return 0, { params.light, params.grid.width, params.grid.cells, params.weights[1],
               params.weights[2], params.flag and 1 or 0, #params.name }, 0, false
 end
-function M.obs_log_likelihood(s, a, o) return 0 end
+function M.obs_log_density(s, a, o) return 0 end
 return M
 )";
 }
@@ -311,7 +313,7 @@ function M.step(s, a, rng)
   local mj = math.random(3, 7)
   return s, { u, n, i, mu, mi, mj }, 0, false
 end
-function M.obs_log_likelihood(s, a, o) return 0 end
+function M.obs_log_density(s, a, o) return 0 end
 return M
 )";
 }
@@ -402,8 +404,8 @@ TEST(LuaModel, BatchOfDifferentSizesSeesExactlyItsStates) {
 local M = { state_dim = 2, obs_dim = 1, actions = { "a" }, discount = 0.9 }
 function M.initial_state(rng) return { 0, 0 } end
 function M.step(s, a, rng) return s, 0, 0, false end
-function M.obs_log_likelihood(s, a, o) return s[1] + 10 * s[2] + o[1] end
-function M.obs_log_likelihood_batch(states, a, o, out)
+function M.obs_log_density(s, a, o) return s[1] + 10 * s[2] + o[1] end
+function M.obs_log_density_batch(states, a, o, out)
   for i = 1, #states do out[i] = states[i][1] + 10 * states[i][2] + o[1] + 1000 * #states end
 end
 return M
@@ -490,9 +492,10 @@ TEST(LuaModel, SmokeCheckCallsEveryFunction) {
         "(uninformative action)", "obs_log_density_batch over 5 states agrees",
         "heuristic(s, -10, 1) -> ", "observation_bounds -> {-60} .. {60}",
         "sample_consistent_states(n = 4) -> 4 states",
-        "optional functions: heuristic is_terminal obs_log_likelihood_batch "
+        "optional functions: heuristic is_terminal obs_log_density_batch "
         "sample_consistent_states"})
     EXPECT_NE(all.find(expected), std::string::npos) << expected << "\nin:\n" << all;
+  EXPECT_EQ(all.find("deprecated"), std::string::npos) << all;
 
   const auto lines_2d = smoke_check(file_spec(example("light_dark_2d.lua")));
   EXPECT_NE(lines_2d.front().find("state_dim 2, obs_dim 2, 5 actions"), std::string::npos);
@@ -504,8 +507,8 @@ TEST(LuaModel, SmokeCheckCallsEveryFunction) {
 local M = { state_dim = 1, obs_dim = 1, actions = { "a" }, discount = 0.9 }
 function M.initial_state(rng) return 0 end
 function M.step(s, a, rng) return s[1] + 1, 0, 0, false end
-function M.obs_log_likelihood(s, a, o) return -s[1] end
-function M.obs_log_likelihood_batch(states, a, o, out) for i = 1, #states do out[i] = 0 end end
+function M.obs_log_density(s, a, o) return -s[1] end
+function M.obs_log_density_batch(states, a, o, out) for i = 1, #states do out[i] = 0 end end
 return M
 )";
   try {
@@ -516,4 +519,194 @@ return M
     EXPECT_NE(std::string(e.what()).find("the batch log-density disagrees"), std::string::npos)
         << e.what();
   }
+}
+
+// ---- names: the C++ Model's spellings, and the deprecated Lua ones -----------------
+
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+ModelSpec text_spec(const std::string& source) {
+  ModelSpec spec;
+  spec.script_path = "names.lua";
+  spec.script_source = source;
+  return spec;
+}
+
+std::optional<Error> load_error_of(const std::string& source) {
+  try {
+    load_lua_model(text_spec(source));
+  } catch (const Error& e) {
+    return e;
+  }
+  return std::nullopt;
+}
+
+// A 1-D model whose density (named `density`, a plain density when `plain`)
+// is log Z = -s, and whose batch form is defined under `batch` when given.
+std::string names_script(const std::string& density, bool plain, const std::string& batch = "") {
+  std::string source = R"(
+local M = { state_dim = 1, obs_dim = 1, actions = { "a" }, discount = 0.9 }
+function M.initial_state(rng) return 1 end
+function M.step(s, a, rng) return s[1] + 1, 0, 0, false end
+)";
+  source += "function M." + density + "(s, a, o) return " + (plain ? "math.exp(-s[1])" : "-s[1]") +
+            " end\n";
+  if (!batch.empty())
+    source += "function M." + batch +
+              "(states, a, o, out) for i = 1, #states do out[i] = -states[i][1] end end\n";
+  return source + "return M\n";
+}
+
+}  // namespace
+
+TEST(LuaNames, TheExamplesUseTheModelInterfaceNames) {
+  for (const char* file : {"light_dark_1d.lua", "light_dark_2d.lua"}) {
+    const std::string text = read_text(example(file));
+    EXPECT_NE(text.find("function model.obs_log_density("), std::string::npos) << file;
+    EXPECT_NE(text.find("function model.obs_log_density_batch("), std::string::npos) << file;
+    EXPECT_EQ(text.find("likelihood"), std::string::npos) << file;
+  }
+}
+
+TEST(LuaNames, NewAndDeprecatedNamesGiveTheSameDensities) {
+  const double o = 0.0;
+  const double states[3] = {0.5, 1.0, 2.0};
+  for (const bool plain : {false, true}) {
+    SCOPED_TRACE(plain ? "plain density" : "log-density");
+    const std::string name = plain ? "obs_density" : "obs_log_density";
+    const std::string old_name = plain ? "obs_likelihood" : "obs_log_likelihood";
+    for (const std::string& batch : {std::string(), std::string("obs_log_density_batch"),
+                                     std::string("obs_log_likelihood_batch")}) {
+      SCOPED_TRACE("batch '" + batch + "'");
+      const auto current =
+          load_lua_model(text_spec(names_script(name, plain, batch)))->create_lua();
+      const auto deprecated =
+          load_lua_model(text_spec(names_script(old_name, plain, batch)))->create_lua();
+      EXPECT_EQ(current->has_batch_density(), !batch.empty());
+      EXPECT_EQ(deprecated->has_batch_density(), !batch.empty());
+      double out_current[3], out_deprecated[3];
+      current->obs_log_density_batch(states, 0, {&o, 1}, out_current);
+      deprecated->obs_log_density_batch(states, 0, {&o, 1}, out_deprecated);
+      for (int i = 0; i < 3; ++i) {
+        const double single = current->obs_log_density({&states[i], 1}, 0, {&o, 1});
+        EXPECT_EQ(single, plain ? std::log(std::exp(-states[i])) : -states[i]);
+        EXPECT_EQ(deprecated->obs_log_density({&states[i], 1}, 0, {&o, 1}), single);
+        EXPECT_EQ(out_current[i], out_deprecated[i]);
+      }
+      const bool old_batch = batch == "obs_log_likelihood_batch";
+      EXPECT_EQ(current->deprecation_notes().size(), old_batch ? 1u : 0u);
+      EXPECT_EQ(deprecated->deprecation_notes().size(), old_batch ? 2u : 1u);
+      EXPECT_EQ(deprecated->deprecation_notes().front(),
+                "'" + old_name + "' is a deprecated name; call it '" + name + "'");
+    }
+  }
+}
+
+// The example written with the old names runs the same episodes, draw for
+// draw, and `check` says which names are deprecated.
+TEST(LuaNames, DeprecatedNamesRunIdentically) {
+  const std::string source = read_text(example("light_dark_1d.lua"));
+  const std::string old_source = replace_all(source, "obs_log_density", "obs_log_likelihood");
+  ASSERT_NE(old_source.find("function model.obs_log_likelihood_batch("), std::string::npos);
+  ModelSpec current = file_spec(example("light_dark_1d.lua"));
+  ModelSpec deprecated = current;
+  deprecated.script_source = old_source;
+  const auto a = load_lua_model(current)->create_lua();
+  const auto b = load_lua_model(deprecated)->create_lua();
+  for (std::uint64_t run = 0; run < 2; ++run) {
+    const RunSeeds seeds = RunSeeds::of(run);
+    LookaheadPlanner planner_a(*a, seeds.planner), planner_b(*b, seeds.planner);
+    const RunResult ra = simulate_run(*a, planner_a, small_runs(), run);
+    const RunResult rb = simulate_run(*b, planner_b, small_runs(), run);
+    ASSERT_NE(ra.terminal_reason, "error") << ra.error;
+    expect_same_runs(ra, rb);
+  }
+  const Registry registry;
+  auto planner_a = registry.make_planner("labecop", *a, {}, RunSeeds::of(3).planner);
+  auto planner_b = registry.make_planner("labecop", *b, {}, RunSeeds::of(3).planner);
+  SimOptions options = small_runs();
+  options.max_steps = 10;
+  expect_same_runs(simulate_run(*a, *planner_a, options, 3),
+                   simulate_run(*b, *planner_b, options, 3));
+
+  std::string all;
+  for (const auto& line : smoke_check(deprecated)) all += line + "\n";
+  for (const char* expected :
+       {"optional functions: heuristic is_terminal obs_log_density_batch",
+        "deprecated: 'obs_log_likelihood' is a deprecated name; call it 'obs_log_density'\n",
+        "deprecated: 'obs_log_likelihood_batch' is a deprecated name; call it "
+        "'obs_log_density_batch'\n"})
+    EXPECT_NE(all.find(expected), std::string::npos) << expected << "\nin:\n" << all;
+}
+
+// Errors name the function as the script spells it.
+TEST(LuaNames, MessagesUseTheScriptsSpelling) {
+  for (const char* name : {"obs_log_density", "obs_log_likelihood"}) {
+    const auto model =
+        load_lua_model(text_spec(replace_all(names_script(name, false), "-s[1]", "0/0")))->create();
+    const double s = 0, o = 0;
+    try {
+      model->obs_log_density({&s, 1}, 0, {&o, 1});
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::model);
+      EXPECT_NE(std::string(e.what()).find("model function '" + std::string(name) +
+                                           "' (defined at names.lua:5): returned NaN"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(LuaNames, BothSpellingsOfOneFunctionAreAnError) {
+  const struct {
+    const char* name;
+    const char* deprecated;
+    bool plain;
+  } pairs[] = {{"obs_log_density", "obs_log_likelihood", false},
+               {"obs_density", "obs_likelihood", true}};
+  for (const auto& pair : pairs) {
+    std::string source = names_script(pair.name, pair.plain);
+    source.insert(source.rfind("return M"),
+                  "function M." + std::string(pair.deprecated) + "(s, a, o) return 0 end\n");
+    const auto err = load_error_of(source);
+    ASSERT_TRUE(err.has_value()) << pair.name;
+    EXPECT_EQ(err->code(), ErrorCode::script);
+    EXPECT_NE(std::string(err->what())
+                  .find("the model table defines both '" + std::string(pair.name) + "' and '" +
+                        pair.deprecated + "', its deprecated name; keep '" + pair.name + "'"),
+              std::string::npos)
+        << err->what();
+  }
+  std::string both_batches = names_script("obs_log_density", false, "obs_log_density_batch");
+  both_batches.insert(both_batches.rfind("return M"),
+                      "function M.obs_log_likelihood_batch(states, a, o, out) end\n");
+  const auto err = load_error_of(both_batches);
+  ASSERT_TRUE(err.has_value());
+  EXPECT_NE(std::string(err->what())
+                .find("defines both 'obs_log_density_batch' and 'obs_log_likelihood_batch'"),
+            std::string::npos)
+      << err->what();
+  // A log-density and a plain density, whatever their spelling, are still one too many.
+  std::string mixed = names_script("obs_log_likelihood", false);
+  mixed.insert(mixed.rfind("return M"), "function M.obs_density(s, a, o) return 1 end\n");
+  const auto mixed_err = load_error_of(mixed);
+  ASSERT_TRUE(mixed_err.has_value());
+  EXPECT_NE(std::string(mixed_err->what())
+                .find("define one of 'obs_log_likelihood' and 'obs_density', not both"),
+            std::string::npos)
+      << mixed_err->what();
 }

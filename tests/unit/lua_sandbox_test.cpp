@@ -30,7 +30,7 @@ std::string model_with(const std::string& step, const std::string& density = "re
          step +
          "\n"
          "end\n"
-         "function M.obs_log_likelihood(s, a, o)\n"
+         "function M.obs_log_density(s, a, o)\n"
          "  " +
          density +
          "\n"
@@ -325,7 +325,7 @@ TEST(LuaErrors, SyntaxErrorsCarryTheLine) {
 
 TEST(LuaErrors, TheFunctionIsNamed) {
   const auto err = density_error(source_spec(model_with(kGoodStep, "return o[1] .. {}")));
-  EXPECT_ERROR(err, ErrorCode::script, "model function 'obs_log_likelihood'");
+  EXPECT_ERROR(err, ErrorCode::script, "model function 'obs_log_density'");
   EXPECT_EQ(err->line(), 7);
   const auto init =
       call_error(source_spec(model_with(kGoodStep, "return 0.0", "", "return rng:normal(0, -1)")),
@@ -417,28 +417,27 @@ INSTANTIATE_TEST_SUITE_P(
                   "returned 2 values; expected 1"}));
 
 TEST(LuaErrors, DensityForms) {
-  auto with_likelihood = [](const std::string& body) {
+  auto with_density = [](const std::string& body) {
     return source_spec(
         "local M = { state_dim = 1, obs_dim = 1, actions = { 'a' }, discount = 0.9 }\n"
         "function M.initial_state(rng) return 0 end\n"
         "function M.step(s, a, rng) return 0, 0, 0, false end\n"
-        "function M.obs_likelihood(s, a, o) " +
+        "function M.obs_density(s, a, o) " +
         body +
         " end\n"
         "return M\n");
   };
-  EXPECT_ERROR(density_error(with_likelihood("return -0.5")), ErrorCode::model,
+  EXPECT_ERROR(density_error(with_density("return -0.5")), ErrorCode::model,
                "returned a negative density");
-  EXPECT_ERROR(density_error(with_likelihood("return math.huge")), ErrorCode::model,
-               "returned +inf");
-  EXPECT_ERROR(density_error(with_likelihood("return 0/0")), ErrorCode::model, "returned NaN");
-  // A likelihood is logged; 0 is log-density -inf (probability 0, not an error).
-  const auto model = load_lua_model(with_likelihood("return o[1]"))->create();
+  EXPECT_ERROR(density_error(with_density("return math.huge")), ErrorCode::model, "returned +inf");
+  EXPECT_ERROR(density_error(with_density("return 0/0")), ErrorCode::model, "returned NaN");
+  // A density is logged; 0 is log-density -inf (probability 0, not an error).
+  const auto model = load_lua_model(with_density("return o[1]"))->create();
   double s = 0;
   for (double o : {0.0, 2.0, 0.25})
     EXPECT_EQ(model->obs_log_density({&s, 1}, 0, {&o, 1}), std::log(o));
   // The batch fallback logs too, and names the state that broke.
-  const auto batch_err = call_error(with_likelihood("return o[1] - s[1]"), [](const Model& m) {
+  const auto batch_err = call_error(with_density("return o[1] - s[1]"), [](const Model& m) {
     double states[3] = {0.0, 0.5, 2.0}, out[3], o = 1.0;
     m.obs_log_density_batch(states, 0, {&o, 1}, out);
   });
@@ -446,9 +445,9 @@ TEST(LuaErrors, DensityForms) {
 }
 
 TEST(LuaErrors, BatchFunctionThatLeavesAGap) {
-  const auto spec = source_spec(model_with(
-      kGoodStep, "return 0.0",
-      "function M.obs_log_likelihood_batch(states, a, o, out) out[1] = 0 out[3] = 0 end"));
+  const auto spec = source_spec(
+      model_with(kGoodStep, "return 0.0",
+                 "function M.obs_log_density_batch(states, a, o, out) out[1] = 0 out[3] = 0 end"));
   const auto err = call_error(spec, [](const Model& m) {
     double states[3] = {0, 1, 2}, out[3], o = 0;
     m.obs_log_density_batch(states, 0, {&o, 1}, out);
@@ -456,7 +455,7 @@ TEST(LuaErrors, BatchFunctionThatLeavesAGap) {
   EXPECT_ERROR(err, ErrorCode::script, "left out[2] = nil");
   EXPECT_EQ(err->line(), 9);
   const auto nan_spec = source_spec(model_with(kGoodStep, "return 0.0",
-                                               "function M.obs_log_likelihood_batch(states, a, o, "
+                                               "function M.obs_log_density_batch(states, a, o, "
                                                "out) for i = 1, #states do out[i] = 0/0 end end"));
   EXPECT_ERROR(call_error(nan_spec,
                           [](const Model& m) {
@@ -512,7 +511,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "the model table needs the function 'initial_state'"},
         BadTable{"return { state_dim = 1, obs_dim = 1, actions = {'a'}, discount = 0.9, "
                  "initial_state = print, step = print }",
-                 "needs 'obs_log_likelihood' (or 'obs_likelihood')"},
+                 "needs 'obs_log_density' (or 'obs_density')"},
         BadTable{"return { state_dim = 1, obs_dim = 1, actions = {'a'}, discount = 0.9, "
                  "heurstic = 1 }",
                  "unknown field 'heurstic' in the model table"},
@@ -562,12 +561,12 @@ TEST(LuaErrors, DespotHooks) {
                ErrorCode::model, "returned an infinite value");
   EXPECT_ERROR(load_error(source_spec(
                    "return { state_dim = 1, obs_dim = 1, actions = {'a'}, discount = 0.9, "
-                   "initial_state = print, step = print, obs_likelihood = print, "
+                   "initial_state = print, step = print, obs_density = print, "
                    "reward_bounds = { min = 1, max = -1 } }")),
                ErrorCode::script, "field 'reward_bounds' must be { min = r_min, max = r_max }");
   EXPECT_ERROR(load_error(source_spec(
                    "return { state_dim = 1, obs_dim = 1, actions = {'a'}, discount = 0.9, "
-                   "initial_state = print, step = print, obs_likelihood = print, "
+                   "initial_state = print, step = print, obs_density = print, "
                    "particle_lower_bound_action = 2 }")),
                ErrorCode::script, "'particle_lower_bound_action' must be an action index 1..1");
 

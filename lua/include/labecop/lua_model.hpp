@@ -1,7 +1,7 @@
 // Models written as Lua 5.4 scripts (docs/lua-models.md).
 //
 // A script returns a table describing the model (dimensions, actions, discount
-// and the functions initial_state, step, obs_log_likelihood, ...). Each Model
+// and the functions initial_state, step, obs_log_density, ...). Each Model
 // instance owns one sandboxed lua_State: the factory reads the script text once
 // and every create() loads it into a fresh state, so instances on different
 // threads share nothing.
@@ -107,6 +107,9 @@ class LuaModel final : public Model {
   bool has_is_terminal() const;
   bool has_consistent_states() const;
   bool has_gaussian_prediction() const;
+  // One note per deprecated name the script uses ("'obs_log_likelihood' is a
+  // deprecated name; call it 'obs_log_density'"), for `check`.
+  std::vector<std::string> deprecation_notes() const;
   // Bytes currently held by this instance's lua_State, and how many blocks it
   // has allocated or grown so far (a script that allocates per call is slow).
   std::size_t memory_in_use() const;

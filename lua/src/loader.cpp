@@ -1,0 +1,86 @@
+// Loading script models: the factory (script text read once, checked in a
+// throwaway instance), the engine limits as loader options ([model] keys of an
+// experiment file), and the ScriptLoader the registry calls for `script = ...`.
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "labecop/error.hpp"
+#include "labecop/lua_model.hpp"
+
+namespace labecop {
+
+LuaModelFactory::LuaModelFactory(LuaScript script)
+    : script_(std::make_shared<const LuaScript>(std::move(script))) {
+  LuaModel probe(script_);  // a broken script fails here, once, with its message
+}
+
+std::unique_ptr<Model> LuaModelFactory::create() const { return create_lua(); }
+
+std::unique_ptr<LuaModel> LuaModelFactory::create_lua() const {
+  return std::make_unique<LuaModel>(script_);
+}
+
+ParamTable lua_limit_params() {
+  const LuaLimits defaults;
+  return {
+      int_param("memory_limit_mb", defaults.memory_limit_mb,
+                "memory cap of each Lua model instance (its lua_State), in MiB", 1, 1 << 20),
+      int_param("instruction_limit", defaults.instruction_limit,
+                "Lua VM instructions allowed per model-function call (a batch call over n "
+                "states gets n times as many; the script's top level 100 times); 0 = no limit",
+                0),
+  };
+}
+
+LuaLimits lua_limits_from(const Params& resolved) {
+  LuaLimits limits;
+  limits.memory_limit_mb = resolved.integer("memory_limit_mb");
+  limits.instruction_limit = resolved.integer("instruction_limit");
+  return limits;
+}
+
+namespace {
+
+std::string read_script_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw Error(ErrorCode::not_found,
+                "cannot open the Lua script '" + path + "': " + std::strerror(errno), path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCode::io, "cannot read the Lua script '" + path + "'", path);
+  return text.str();
+}
+
+}  // namespace
+
+std::shared_ptr<const LuaModelFactory> load_lua_model(const ModelSpec& spec) {
+  LuaScript script;
+  script.path = spec.script_path;
+  if (!spec.script_source.empty()) {
+    script.source = spec.script_source;
+  } else {
+    if (spec.script_path.empty())
+      throw Error(ErrorCode::invalid, "a script model needs a script path or the script text");
+    script.source = read_script_file(spec.script_path);
+  }
+  script.params = spec.params;
+  script.limits =
+      lua_limits_from(spec.script_options.resolved(lua_limit_params(), "[model] of a Lua script"));
+  return std::make_shared<const LuaModelFactory>(std::move(script));
+}
+
+ScriptLoader lua_script_loader() {
+  ScriptLoader loader;
+  loader.options = lua_limit_params();
+  loader.load = [](const ModelSpec& spec) -> std::shared_ptr<const ModelFactory> {
+    return load_lua_model(spec);
+  };
+  return loader;
+}
+
+void register_lua_loader(Registry& registry) { registry.set_script_loader(lua_script_loader()); }
+
+}  // namespace labecop
