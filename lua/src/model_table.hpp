@@ -10,7 +10,6 @@
 // A table that defines both spellings of one function is an error naming both.
 #pragma once
 
-#include <span>
 #include <string>
 #include <string_view>
 #include <vector>

@@ -131,8 +131,9 @@ std::shared_ptr<const LuaModelFactory> load_lua_model(const ModelSpec& spec);
 
 // For `labecop-cli check`: loads the script and calls each of its functions
 // once (every action once for step), with a fixed seed (the Model overload in
-// model_check.hpp), then lists the optional functions it defines. Returns one
-// line per call describing what came back; throws the first Error it meets.
+// model_check.hpp), then lists the optional functions it defines and the
+// deprecated names it uses. Returns one line per call describing what came
+// back; throws the first Error it meets.
 std::vector<std::string> smoke_check(const ModelSpec& spec);
 
 }  // namespace labecop
