@@ -1,4 +1,5 @@
-# Lua script models (issue 5): LuaModel, its sandboxed engine and the script loader.
+# Lua script models (issue 5): LuaModel, its sandboxed engine, the model-table schema, the calls
+# into the script and the script loader (every src/*.cpp).
 file(GLOB LABECOP_LUA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(labecop_lua STATIC ${LABECOP_LUA_SOURCES})
 target_include_directories(labecop_lua PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
