@@ -16,13 +16,23 @@ TEST(Rng, SameSeedSameStream) {
 }
 
 TEST(Rng, KnownFirstValuesArePinned) {
-  // Pinned so that a change to the generator (and so to every result) is noticed.
+  // The integer stream and uniform() use only integer arithmetic and an exact
+  // scaling, so these values hold on every platform. Pinned so that a change
+  // to the generator (and so to every result) is noticed.
+  EXPECT_EQ(labecop::splitmix64(0), 0xe220a8397b1dcdafULL);  // the published reference
+  EXPECT_EQ(labecop::derive_seed(1, 0), 0x3ed106de753c4c92ULL);
   Rng r(1);
-  const double u = r.uniform();
+  EXPECT_EQ(r.next_u64(), 0xc5883e370b0926c3ULL);
+  EXPECT_EQ(r.next_u64(), 0x021b74b80f71f81cULL);
+  EXPECT_EQ(r.next_u64(), 0x268df06749e5c8ceULL);
+  Rng q(7);
+  EXPECT_EQ(q.uniform(), 0x1.c634a14433422p-1);
+  EXPECT_EQ(q.below(1000), 608u);
+  EXPECT_EQ(q.below(3), 0u);
+  EXPECT_EQ(q.integer(-5, 5), -4);
   Rng r2(1);
+  const double u = Rng(1).uniform();
   EXPECT_EQ(u, static_cast<double>(r2.next_u64() >> 11) * 0x1.0p-53);
-  EXPECT_GE(u, 0.0);
-  EXPECT_LT(u, 1.0);
 }
 
 TEST(Rng, UniformAndNormalMoments) {

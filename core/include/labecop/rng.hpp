@@ -1,6 +1,17 @@
-// Our own seeded generator and samplers. The standard library's distributions
-// differ between implementations, so every draw here is defined by this code
-// alone and a seed gives the same numbers on every platform.
+// Our own seeded generator and samplers, used instead of the standard
+// library's distributions (whose algorithms differ between implementations).
+// What a seed fixes:
+//  * The integer stream (splitmix64 seeding, xoshiro256**, derive_seed, below,
+//    integer) uses only 64-bit integer arithmetic: the same numbers on every
+//    platform and compiler.
+//  * uniform() is exact (53 bits of the integer stream times 2^-53): the same
+//    doubles everywhere.
+//  * normal() is Box-Muller and calls libm's log, sin and cos, which IEEE 754
+//    does not require to be correctly rounded. Its draws are identical
+//    wherever the same libm runs (e.g. glibc on x86-64, where results were
+//    measured) and may differ in the last bit on another libm or architecture;
+//    such a difference can then grow through a run. Models add their own libm
+//    calls (exp, log, ...), with the same caveat.
 #pragma once
 
 #include <cmath>
