@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "labecop/agent.hpp"
 #include "labecop/belief.hpp"
 #include "labecop/config.hpp"
 #include "labecop/experiment.hpp"
@@ -28,16 +29,10 @@ struct lbc_model {
 };
 
 struct lbc_planner {
+  // Keeps the model's code (a script, its interpreter) alive while the agent
+  // uses the instance made from it.
   std::shared_ptr<const labecop::ModelFactory> factory;
-  std::unique_ptr<labecop::Model> model;  // this planner's own instance
-  std::unique_ptr<labecop::Planner> planner;
-  std::unique_ptr<labecop::SirFilter> filter;
-  labecop::ParticleBelief belief;
-  bool has_belief = false;
-  labecop::Rng filter_rng;
-  int steps_since_reset = 0;
-  labecop::SirReport last_report;
-  bool planned = false;
+  labecop::Agent agent;  // this planner's own model instance, solver and belief
 };
 
 struct lbc_experiment {

@@ -4,14 +4,14 @@
 
 #include "handles.hpp"
 #include "internal.hpp"
-#include "labecop/simulator.hpp"
+#include "labecop/simulator.hpp"  // RunSeeds
 
 using namespace lbc_detail;
 
 namespace {
 
 int need_belief(const lbc_planner* p, const char* fn) {
-  if (!p->has_belief)
+  if (!p->agent.has_belief())
     return invalid(std::string(fn) + ": the planner has no belief yet; call lbc_planner_reset");
   return LBC_OK;
 }
@@ -37,14 +37,13 @@ LBC_API int lbc_planner_create(lbc_planner** out, const lbc_model* model, const 
     }
     const labecop::Params params = labecop::parse_params_toml(
         toml_params ? toml_params : "", info->params, "params of solver " + info->name);
-    std::unique_ptr<lbc_planner> p(new lbc_planner);
-    p->factory = model->factory;
-    p->model = p->factory->create();
+    std::unique_ptr<labecop::Model> instance = model->factory->create();
     // The same seed streams as a run of the experiment runner with this seed.
     const labecop::RunSeeds seeds = labecop::RunSeeds::of(seed);
-    p->planner = registry().make_planner(solver, *p->model, params, seeds.planner);
-    p->filter_rng.reseed(seeds.filter);
-    *out = p.release();
+    std::unique_ptr<labecop::Planner> planner =
+        registry().make_planner(solver, *instance, params, seeds.planner);
+    *out = new lbc_planner{model->factory,
+                           labecop::Agent(std::move(instance), std::move(planner), seeds.filter)};
     return LBC_OK;
   });
 }
@@ -55,15 +54,7 @@ LBC_API int lbc_planner_reset(lbc_planner* planner, size_t n_particles) {
   return guard([&] {
     if (!planner) return invalid("lbc_planner_reset: planner is NULL");
     if (n_particles == 0) return invalid("lbc_planner_reset: n_particles must be at least 1");
-    planner->planner->reset();
-    planner->filter = std::make_unique<labecop::SirFilter>(
-        *planner->model, labecop::SirFilter::Options{n_particles, 10.0});
-    planner->has_belief = false;
-    planner->belief = planner->filter->initial_belief(planner->filter_rng);
-    planner->has_belief = true;
-    planner->steps_since_reset = 0;
-    planner->last_report = {};
-    planner->planned = false;
+    planner->agent.reset(n_particles);
     return LBC_OK;
   });
 }
@@ -73,7 +64,7 @@ LBC_API int lbc_planner_set_belief(lbc_planner* planner, const double* states, s
   return guard([&] {
     if (!planner || !states) return invalid("lbc_planner_set_belief: planner or states is NULL");
     if (n_particles == 0) return invalid("lbc_planner_set_belief: n_particles must be at least 1");
-    const auto dim = static_cast<std::size_t>(planner->model->state_dim());
+    const auto dim = static_cast<std::size_t>(planner->agent.model().state_dim());
     bool any_finite = false;
     for (std::size_t i = 0; log_weights && i < n_particles; ++i) {
       if (std::isnan(log_weights[i]) || log_weights[i] == INFINITY)
@@ -87,11 +78,7 @@ LBC_API int lbc_planner_set_belief(lbc_planner* planner, const double* states, s
     b.reserve(n_particles);
     for (std::size_t i = 0; i < n_particles; ++i)
       b.push_back({states + i * dim, dim}, log_weights ? log_weights[i] : 0.0);
-    if (!planner->filter)
-      planner->filter = std::make_unique<labecop::SirFilter>(
-          *planner->model, labecop::SirFilter::Options{n_particles, 10.0});
-    planner->belief = std::move(b);
-    planner->has_belief = true;
+    planner->agent.set_belief(std::move(b));
     return LBC_OK;
   });
 }
@@ -112,15 +99,8 @@ LBC_API int lbc_planner_plan(lbc_planner* planner, const lbc_budget* budget, int
       return invalid("lbc_planner_plan: the budget sets neither time_s nor episodes");
     if (std::isnan(budget->time_s) || budget->time_s < 0.0)
       return invalid("lbc_planner_plan: budget time_s must be >= 0");
-    int steps_left = budget->steps_left;
-    if (steps_left <= 0)
-      steps_left = std::max(1, planner->model->max_steps() - planner->steps_since_reset);
-    const int a = planner->planner->plan(
-        planner->belief, labecop::Budget{budget->time_s, budget->episodes}, steps_left);
-    if (a < 0 || a >= planner->model->num_actions())
-      return set_error(LBC_EINTERNAL, "the planner returned action " + std::to_string(a));
-    planner->planned = true;
-    *action = a;
+    *action =
+        planner->agent.plan(labecop::Budget{budget->time_s, budget->episodes}, budget->steps_left);
     return LBC_OK;
   });
 }
@@ -130,7 +110,7 @@ LBC_API int lbc_planner_update(lbc_planner* planner, int action, const double* o
   return guard([&] {
     if (!planner || !obs) return invalid("lbc_planner_update: planner or obs is NULL");
     if (int s = need_belief(planner, "lbc_planner_update")) return s;
-    const labecop::Model& m = *planner->model;
+    const labecop::Model& m = planner->agent.model();
     if (action < 0 || action >= m.num_actions())
       return invalid("lbc_planner_update: action " + std::to_string(action) +
                      " is out of range 0.." + std::to_string(m.num_actions() - 1));
@@ -138,15 +118,13 @@ LBC_API int lbc_planner_update(lbc_planner* planner, int action, const double* o
       return invalid("lbc_planner_update: obs has " + std::to_string(obs_len) +
                      " values; the model's observations have " + std::to_string(m.obs_dim()));
     const std::span<const double> o(obs, obs_len);
-    planner->last_report =
-        planner->filter->update(planner->belief, action, o, false, planner->filter_rng);
-    ++planner->steps_since_reset;
-    if (planner->last_report.depleted && log_enabled(LBC_LOG_WARNING))
+    // The ABI is not told whether the real system terminated: a caller stops
+    // updating when its episode ends.
+    const labecop::SirReport& report = planner->agent.update(action, o);
+    if (report.depleted && log_enabled(LBC_LOG_WARNING))
       log(LBC_LOG_WARNING,
           std::string("belief depleted after action ") + m.action_name(action) +
-              (planner->last_report.observation_ignored ? "; the observation was ignored"
-                                                        : "; recovered"));
-    planner->planner->observe(action, o, planner->belief);
+              (report.observation_ignored ? "; the observation was ignored" : "; recovered"));
     return LBC_OK;
   });
 }
@@ -164,9 +142,9 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
     if (!planner) return invalid("lbc_planner_get_stats: planner is NULL");
     if (!struct_ok(stats))
       return invalid("lbc_planner_get_stats: call lbc_plan_stats_init on stats first");
-    const int n = planner->model->num_actions();
+    const int n = planner->agent.model().num_actions();
     stats->num_actions = n;
-    if (!planner->planned) {
+    if (!planner->agent.has_planned()) {
       stats->action = -1;
       stats->episodes = stats->terminal_samples = 0;
       stats->plan_time_s = 0.0;
@@ -178,7 +156,7 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
       }
       return LBC_OK;
     }
-    const labecop::PlanStats& s = planner->planner->last_stats();
+    const labecop::PlanStats& s = planner->agent.last_stats();
     stats->action = s.action;
     stats->episodes = s.episodes;
     stats->terminal_samples = s.terminal_samples;
@@ -208,11 +186,12 @@ LBC_API int lbc_planner_belief_info(const lbc_planner* planner, lbc_belief_info*
     if (!struct_ok(info))
       return invalid("lbc_planner_belief_info: call lbc_belief_info_init on info first");
     if (int s = need_belief(planner, "lbc_planner_belief_info")) return s;
-    info->particles = planner->belief.size();
-    info->state_dim = planner->belief.state_dim();
-    info->ess = planner->belief.effective_sample_size();
-    info->depleted = planner->last_report.depleted ? 1 : 0;
-    info->observation_ignored = planner->last_report.observation_ignored ? 1 : 0;
+    const labecop::ParticleBelief& b = planner->agent.belief();
+    info->particles = b.size();
+    info->state_dim = b.state_dim();
+    info->ess = b.effective_sample_size();
+    info->depleted = planner->agent.last_report().depleted ? 1 : 0;
+    info->observation_ignored = planner->agent.last_report().observation_ignored ? 1 : 0;
     return LBC_OK;
   });
 }
@@ -223,7 +202,7 @@ LBC_API int lbc_planner_belief_particles(const lbc_planner* planner, double* sta
   return guard([&] {
     if (!planner) return invalid("lbc_planner_belief_particles: planner is NULL");
     if (int s = need_belief(planner, "lbc_planner_belief_particles")) return s;
-    const labecop::ParticleBelief& b = planner->belief;
+    const labecop::ParticleBelief& b = planner->agent.belief();
     const std::size_t n = b.size();
     if (n_particles) *n_particles = n;
     const std::size_t values = b.states().size();

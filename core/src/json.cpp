@@ -52,12 +52,17 @@ std::string json_quote(std::string_view s) {
   return out;
 }
 
-std::string json_number(double x) {
+namespace {
+
+// Shortest text that reads back as the same double; "null" when not finite.
+std::string number_or_null(double x) {
   if (!std::isfinite(x)) return "null";
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, x);
   return std::string(buf, res.ptr);
 }
+
+}  // namespace
 
 void JsonWriter::before_value() {
   if (after_key_) {
@@ -106,7 +111,7 @@ JsonWriter& JsonWriter::key(std::string_view name) {
 
 JsonWriter& JsonWriter::value(double x) {
   before_value();
-  out_ += json_number(x);
+  out_ += number_or_null(x);
   return *this;
 }
 

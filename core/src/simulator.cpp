@@ -3,15 +3,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "labecop/agent.hpp"
 #include "labecop/error.hpp"
+#include "labecop/statistics.hpp"
 
 namespace labecop {
+
+namespace {
+
+// Up to `rows` particles spread evenly over the belief, row after row.
+std::vector<double> belief_sample(const ParticleBelief& belief, std::size_t rows) {
+  std::vector<double> out;
+  const std::size_t k = std::min(rows, belief.size());
+  for (std::size_t i = 0; i < k; ++i) {
+    const auto s = belief.state(i * belief.size() / std::max<std::size_t>(k, 1));
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  return out;
+}
+
+}  // namespace
 
 RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& options,
                        std::uint64_t run_seed) {
   const RunSeeds seeds = RunSeeds::of(run_seed);
   Rng world_rng(seeds.world);
-  Rng filter_rng(seeds.filter);
   RunResult result;
   result.action_counts.assign(static_cast<std::size_t>(model.num_actions()), 0);
   const int max_steps = options.max_steps > 0 ? options.max_steps : model.max_steps();
@@ -23,18 +39,15 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
   double plan_time = 0.0, discount = 1.0;
 
   try {
-    planner.reset();
-    SirFilter filter(model, {options.particles, options.max_proposal_factor});
-    ParticleBelief belief = filter.initial_belief(filter_rng);
+    Agent agent(model, planner, seeds.filter, max_steps, options.max_proposal_factor);
+    agent.reset(options.particles);
     model.sample_initial_state(world_rng, state);
     result.terminal_reason = "max_steps";
     if (model.is_terminal(state)) result.terminal_reason = "terminal";
 
     for (int t = 0; t < max_steps && !model.is_terminal(state); ++t) {
-      const int action = planner.plan(belief, options.budget, max_steps - t);
-      if (action < 0 || action >= model.num_actions())
-        throw Error(ErrorCode::invalid, "planner returned action " + std::to_string(action));
-      const PlanStats& stats = planner.last_stats();
+      const int action = agent.plan(options.budget, max_steps - t);
+      const PlanStats& stats = agent.last_stats();
       plan_time += stats.plan_time_s;
       episodes_per_step.push_back(static_cast<double>(stats.episodes));
       if (stats.fallback_action) ++result.fallback_actions;
@@ -43,11 +56,7 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
       if (options.record_trace) {
         record.state = state;
         record.plan = stats;
-        const std::size_t k = std::min(options.trace_particles, belief.size());
-        for (std::size_t i = 0; i < k; ++i) {
-          const auto s = belief.state(i * belief.size() / std::max<std::size_t>(k, 1));
-          record.belief_sample.insert(record.belief_sample.end(), s.begin(), s.end());
-        }
+        record.belief_sample = belief_sample(agent.belief(), options.trace_particles);
       }
 
       const StepResult step = model.step(state, action, world_rng, next_state, obs);
@@ -60,13 +69,9 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
       result.final_reward = step.reward;
       ++result.steps;
 
-      SirReport report;
-      if (!step.terminal) {
-        report = filter.update(belief, action, obs, step.terminal, filter_rng);
-        if (report.depleted) ++result.depletions;
-        if (report.observation_ignored) ++result.ignored_observations;
-        planner.observe(action, obs, belief);
-      }
+      const SirReport& report = agent.update(action, obs, step.terminal);
+      if (report.depleted) ++result.depletions;
+      if (report.observation_ignored) ++result.ignored_observations;
       if (options.record_trace) {
         record.action = action;
         record.observation = obs;
@@ -88,17 +93,10 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
   }
 
   if (!episodes_per_step.empty()) {
-    const double n = static_cast<double>(episodes_per_step.size());
-    result.mean_plan_time_s = plan_time / n;
-    double total = 0.0;
-    for (double e : episodes_per_step) total += e;
-    result.mean_episodes = total / n;
+    result.mean_plan_time_s = plan_time / static_cast<double>(episodes_per_step.size());
+    result.mean_episodes = mean_of(episodes_per_step);
     result.first_episodes = episodes_per_step.front();
-    std::vector<double> sorted = episodes_per_step;
-    std::sort(sorted.begin(), sorted.end());
-    const std::size_t mid = sorted.size() / 2;
-    result.median_episodes =
-        sorted.size() % 2 ? sorted[mid] : 0.5 * (sorted[mid - 1] + sorted[mid]);
+    result.median_episodes = median_of(episodes_per_step);
   }
   return result;
 }

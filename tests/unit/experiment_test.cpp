@@ -353,7 +353,6 @@ TEST(JsonWriter, EscapesAndNumbers) {
   EXPECT_EQ(v.find("s")->string, "a\"b\\c\n\x01");
   EXPECT_TRUE(v.find("nan")->is_null());
   EXPECT_EQ(v.find("x")->number, 0.1);
-  EXPECT_EQ(parse_json(json_number(1.0 / 3.0)).number, 1.0 / 3.0);  // round-trips
   EXPECT_THROW(parse_json("{\"a\":}"), Error);
   EXPECT_EQ(parse_json("\"\\u00e9\"").string, "\xc3\xa9");
 }

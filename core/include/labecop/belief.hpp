@@ -68,11 +68,16 @@ struct SirReport {
   double ess = 0.0;                  // before the final resampling
 };
 
+// After a depleted first round the filter keeps proposing, up to this many
+// times the particle count in total, before it falls back to the model's
+// consistent-state hook or ignores the observation.
+inline constexpr double kDefaultMaxProposalFactor = 10.0;
+
 class SirFilter {
  public:
   struct Options {
     std::size_t num_particles = 1000;
-    double max_proposal_factor = 10.0;
+    double max_proposal_factor = kDefaultMaxProposalFactor;
   };
 
   SirFilter(const Model& model, Options options);

@@ -14,6 +14,7 @@
 #include "labecop/config.hpp"
 #include "labecop/registry.hpp"
 #include "labecop/simulator.hpp"
+#include "labecop/statistics.hpp"  // SampleStats, sample_stats
 
 namespace labecop {
 
@@ -31,16 +32,6 @@ struct RunRecord {
   bool resumed = false;  // read back from an existing result file
   bool failed() const { return result.terminal_reason == "error"; }
 };
-
-// Mean, sample standard deviation and the 95% half-width 1.96·std/√n. With
-// fewer than two values std and ci95 are NaN (written as null).
-struct SampleStats {
-  std::size_t n = 0;
-  double mean = 0.0;
-  double std = 0.0;
-  double ci95 = 0.0;
-};
-SampleStats sample_stats(std::span<const double> values);
 
 // One row of the summary: a solver entry at a sweep point.
 struct SolverSummary {

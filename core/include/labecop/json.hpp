@@ -45,8 +45,9 @@ class JsonWriter {
 
 // The JSON text of one string, quotes included.
 std::string json_quote(std::string_view s);
-// Shortest text that reads back as the same double; "null" when not finite.
-std::string json_number(double x);
+// (The number text once declared here as json_number(double) is private to
+// json.cpp now: the same name in labecop/json_number.hpp returns a JSON value,
+// and two functions of one signature in one namespace break the link.)
 
 // A parsed JSON value. Objects keep their key order.
 struct JsonValue {

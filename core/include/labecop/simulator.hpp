@@ -17,7 +17,7 @@ namespace labecop {
 struct SimOptions {
   Budget budget;
   std::size_t particles = 1000;
-  double max_proposal_factor = 10.0;
+  double max_proposal_factor = kDefaultMaxProposalFactor;
   int max_steps = 0;                  // 0: the model's own max_steps()
   bool record_trace = false;          // keep a StepRecord per step
   std::size_t trace_particles = 100;  // belief sample size kept per trace step

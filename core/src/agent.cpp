@@ -1,0 +1,70 @@
+#include "labecop/agent.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace labecop {
+
+Agent::Agent(const Model& model, Planner& planner, std::uint64_t filter_seed, int horizon,
+             double max_proposal_factor)
+    : model_(model),
+      planner_(planner),
+      horizon_(horizon > 0 ? horizon : model.max_steps()),
+      max_proposal_factor_(max_proposal_factor),
+      filter_rng_(filter_seed),
+      belief_(model.state_dim()) {}
+
+Agent::Agent(std::unique_ptr<Model> model, std::unique_ptr<Planner> planner,
+             std::uint64_t filter_seed, int horizon, double max_proposal_factor)
+    : owned_model_(std::move(model)),
+      owned_planner_(std::move(planner)),
+      model_(*owned_model_),
+      planner_(*owned_planner_),
+      horizon_(horizon > 0 ? horizon : model_.max_steps()),
+      max_proposal_factor_(max_proposal_factor),
+      filter_rng_(filter_seed),
+      belief_(model_.state_dim()) {}
+
+void Agent::make_filter(std::size_t particles) {
+  filter_.emplace(model_, SirFilter::Options{particles, max_proposal_factor_});
+}
+
+void Agent::reset(std::size_t particles) {
+  planner_.reset();
+  make_filter(particles);
+  has_belief_ = false;
+  belief_ = filter_->initial_belief(filter_rng_);
+  has_belief_ = true;
+  steps_ = 0;
+  last_report_ = {};
+  planned_ = false;
+}
+
+void Agent::set_belief(ParticleBelief belief) {
+  if (!filter_) make_filter(belief.size());
+  belief_ = std::move(belief);
+  has_belief_ = true;
+}
+
+int Agent::plan(const Budget& budget, int steps_left) {
+  if (steps_left <= 0) steps_left = std::max(1, horizon_ - steps_);
+  const int action = planner_.plan(belief_, budget, steps_left);
+  if (action < 0 || action >= model_.num_actions())
+    throw std::logic_error("planner returned action " + std::to_string(action));
+  planned_ = true;
+  return action;
+}
+
+const SirReport& Agent::update(int action, std::span<const double> o, bool terminal) {
+  ++steps_;
+  last_report_ = {};
+  if (terminal) return last_report_;
+  if (!filter_) throw std::logic_error("Agent::update before reset or set_belief");
+  last_report_ = filter_->update(belief_, action, o, terminal, filter_rng_);
+  planner_.observe(action, o, belief_);
+  return last_report_;
+}
+
+}  // namespace labecop
