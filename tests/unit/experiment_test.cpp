@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
+#include "labecop/csv.hpp"
 #include "labecop/error.hpp"
-#include "labecop/json.hpp"
+#include "labecop/json_text.hpp"
 #include "test_planners.hpp"
 
 using namespace labecop;
@@ -152,17 +154,17 @@ TEST_F(ExperimentTest, SummaryMatchesTheRuns) {
   }
   EXPECT_EQ(r.summaries[1].params_json, "{\"k\":7}");
   // The interfaces.md shape.
-  const JsonValue j = parse_json(r.summary_json);
-  EXPECT_EQ(j.find("model")->string, "light_dark_1d");
-  EXPECT_EQ(j.find("runs")->number, 8.0);
-  EXPECT_EQ(j.find("seed")->number, 11.0);
-  const JsonValue& results = *j.find("results");
-  ASSERT_EQ(results.items.size(), 2u);
+  const nlohmann::json j = nlohmann::json::parse(r.summary_json);
+  EXPECT_EQ(j.at("model").get<std::string>(), "light_dark_1d");
+  EXPECT_EQ(j.at("runs").get<double>(), 8.0);
+  EXPECT_EQ(j.at("seed").get<double>(), 11.0);
+  const nlohmann::json& results = j.at("results");
+  ASSERT_EQ(results.size(), 2u);
   for (const char* key : {"solver", "runs", "mean", "ci95", "std", "mean_steps",
                           "mean_episodes_per_step", "mean_plan_time_s", "params"})
-    EXPECT_NE(results.items[0].find(key), nullptr) << key;
-  EXPECT_EQ(results.items[1].find("solver")->string, "b");
-  EXPECT_DOUBLE_EQ(results.items[0].find("mean")->number, r.summaries[0].mean);
+    EXPECT_TRUE(results[0].contains(key)) << key;
+  EXPECT_EQ(results[1].at("solver").get<std::string>(), "b");
+  EXPECT_DOUBLE_EQ(results[0].at("mean").get<double>(), r.summaries[0].mean);
 }
 
 TEST_F(ExperimentTest, JsonLinesRecordsParse) {
@@ -172,45 +174,45 @@ TEST_F(ExperimentTest, JsonLinesRecordsParse) {
                      {{}, false, "labecop-cli run e.toml", {}, nullptr, {}, 100});
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 1u + 16u + 1u);
-  const JsonValue meta = parse_json(lines.front());
-  EXPECT_EQ(meta.find("type")->string, "meta");
+  const nlohmann::json meta = nlohmann::json::parse(lines.front());
+  EXPECT_EQ(meta.at("type").get<std::string>(), "meta");
   for (const char* key : {"labecop", "git", "build_type", "compiler", "host", "threads", "seed",
                           "command_line", "effective_config", "fingerprint"})
-    EXPECT_NE(meta.find(key), nullptr) << key;
-  EXPECT_EQ(meta.find("command_line")->string, "labecop-cli run e.toml");
-  EXPECT_NE(
-      meta.find("effective_config")->string.find("[[solver]]\nname = \"random\"\nlabel = \"b\""),
-      std::string::npos);
+    EXPECT_TRUE(meta.contains(key)) << key;
+  EXPECT_EQ(meta.at("command_line").get<std::string>(), "labecop-cli run e.toml");
+  EXPECT_NE(meta.at("effective_config")
+                .get<std::string>()
+                .find("[[solver]]\nname = \"random\"\nlabel = \"b\""),
+            std::string::npos);
   std::set<std::pair<std::string, double>> seen;
   for (std::size_t i = 1; i + 1 < lines.size(); ++i) {
-    const JsonValue v = parse_json(lines[i]);
-    EXPECT_EQ(v.find("type")->string, "run");
-    const auto run = static_cast<std::uint64_t>(v.find("run")->number);
+    const nlohmann::json v = nlohmann::json::parse(lines[i]);
+    EXPECT_EQ(v.at("type").get<std::string>(), "run");
+    const auto run = static_cast<std::uint64_t>(v.at("run").get<double>());
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx",
                   static_cast<unsigned long long>(derive_seed(11, run)));
-    EXPECT_EQ(v.find("seed")->string, hex);
-    EXPECT_TRUE(v.find("error")->is_null());
-    EXPECT_TRUE(v.find("discounted_return")->is_number());
-    EXPECT_TRUE(v.find("terminal_reason")->string == "terminal" ||
-                v.find("terminal_reason")->string == "max_steps");
+    EXPECT_EQ(v.at("seed").get<std::string>(), hex);
+    EXPECT_TRUE(v.at("error").is_null());
+    EXPECT_TRUE(v.at("discounted_return").is_number());
+    EXPECT_TRUE(v.at("terminal_reason").get<std::string>() == "terminal" ||
+                v.at("terminal_reason").get<std::string>() == "max_steps");
     // One count per LightDark1D action, summing to the steps; the last
     // reward is a step's (-1) or the declaration's (±100).
-    const JsonValue* counts = v.find("action_counts");
-    ASSERT_NE(counts, nullptr);
-    ASSERT_EQ(counts->items.size(), 5u);
+    const nlohmann::json& counts = v.at("action_counts");
+    ASSERT_EQ(counts.size(), 5u);
     double total = 0.0;
-    for (const JsonValue& c : counts->items) total += c.number;
-    EXPECT_EQ(total, v.find("steps")->number);
-    const double last = v.find("final_reward")->number;
+    for (const auto& c : counts) total += c.get<double>();
+    EXPECT_EQ(total, v.at("steps").get<double>());
+    const double last = v.at("final_reward").get<double>();
     EXPECT_TRUE(last == -1.0 || last == 100.0 || last == -100.0) << last;
-    seen.insert({v.find("solver")->string, v.find("run")->number});
+    seen.insert({v.at("solver").get<std::string>(), v.at("run").get<double>()});
   }
   EXPECT_EQ(seen.size(), 16u);
-  const JsonValue summary = parse_json(lines.back());
-  EXPECT_EQ(summary.find("type")->string, "summary");
-  EXPECT_EQ(summary.find("results")->items.size(), 2u);
-  EXPECT_FALSE(summary.find("cancelled")->boolean);
+  const nlohmann::json summary = nlohmann::json::parse(lines.back());
+  EXPECT_EQ(summary.at("type").get<std::string>(), "summary");
+  EXPECT_EQ(summary.at("results").size(), 2u);
+  EXPECT_FALSE(summary.at("cancelled").get<bool>());
   (void)r;
 }
 
@@ -322,39 +324,39 @@ TEST_F(ExperimentTest, SolverSelectionAndSweeps) {
   EXPECT_EQ(s.summaries[0].point_label, "model.params.light=2");
   EXPECT_EQ(s.summaries[2].point_label, "model.params.light=8");
   EXPECT_EQ(s.summaries[3].solver_label, "b");
-  const JsonValue j = parse_json(s.summary_json);
-  EXPECT_EQ(j.find("results")->items[2].find("sweep")->find("model.params.light")->number, 8.0);
+  const nlohmann::json j = nlohmann::json::parse(s.summary_json);
+  EXPECT_EQ(j.at("results")[2].at("sweep").at("model.params.light").get<double>(), 8.0);
 }
 
-TEST(JsonWriter, EscapesAndNumbers) {
-  JsonWriter w;
-  w.begin_object()
-      .key("s")
-      .value("a\"b\\c\n\x01")
-      .key("nan")
-      .value(std::nan(""))
-      .key("inf")
-      .value(INFINITY)
-      .key("x")
-      .value(0.1)
-      .key("big")
-      .value(std::uint64_t{18446744073709551615ULL})
-      .key("list")
-      .begin_array()
-      .value(1)
-      .value(true)
-      .null()
-      .end_array()
-      .end_object();
-  EXPECT_EQ(w.str(),
-            "{\"s\":\"a\\\"b\\\\c\\n\\u0001\",\"nan\":null,\"inf\":null,\"x\":0.1,"
-            "\"big\":18446744073709551615,\"list\":[1,true,null]}");
-  const JsonValue v = parse_json(w.str());
-  EXPECT_EQ(v.find("s")->string, "a\"b\\c\n\x01");
-  EXPECT_TRUE(v.find("nan")->is_null());
-  EXPECT_EQ(v.find("x")->number, 0.1);
-  EXPECT_THROW(parse_json("{\"a\":}"), Error);
-  EXPECT_EQ(parse_json("\"\\u00e9\"").string, "\xc3\xa9");
+// Result files keep the bytes of earlier versions: shortest round-trip
+// numbers (17, not nlohmann's 17.0), NaN as null and ±inf as strings.
+TEST(JsonText, NumbersEscapesAndKeyOrder) {
+  nlohmann::ordered_json j;
+  j["s"] = "a\"b\\c\n\x01";
+  j["nan"] = json_number(std::nan(""));
+  j["inf"] = json_number(-INFINITY);
+  j["x"] = json_number(0.1);
+  j["whole"] = json_number(-17.0);
+  j["small"] = json_number(0.0001);
+  j["big"] = std::uint64_t{18446744073709551615ULL};
+  j["list"] = nlohmann::ordered_json::array({1, true, nullptr});
+  EXPECT_EQ(json_text(j),
+            "{\"s\":\"a\\\"b\\\\c\\n\\u0001\",\"nan\":null,\"inf\":\"-inf\",\"x\":0.1,"
+            "\"whole\":-17,\"small\":1e-04,\"big\":18446744073709551615,\"list\":[1,true,null]}");
+  const double third = 1.0 / 3.0;
+  EXPECT_EQ(nlohmann::json::parse(json_text(nlohmann::json(third))).get<double>(), third);
+  EXPECT_TRUE(std::isinf(number_from_json(nlohmann::json::parse(json_text(j))["inf"])));
+}
+
+TEST(Csv, QuotingAndSplitting) {
+  EXPECT_EQ(csv_field("plain"), "plain");
+  EXPECT_EQ(csv_field("a,b"), "\"a,b\"");
+  EXPECT_EQ(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(csv_field("two\nlines"), "\"two lines\"");  // one record per line
+  EXPECT_EQ(csv_number(INFINITY), "");
+  EXPECT_EQ(csv_number(200.0), "200");
+  const std::vector<std::string> fields = {"a", "b,c", "d\"e", ""};
+  EXPECT_EQ(csv_split("a,\"b,c\",\"d\"\"e\","), fields);
 }
 
 TEST_F(ExperimentTest, TracesRecordEveryStepOfEveryRun) {
@@ -365,24 +367,24 @@ TEST_F(ExperimentTest, TracesRecordEveryStepOfEveryRun) {
   const ExperimentResult r = run_experiment(registry_, plan(), options);
   const auto lines = lines_of(trace);
   ASSERT_FALSE(lines.empty());
-  const JsonValue head = parse_json(lines.front());
-  EXPECT_EQ(head.find("type")->string, "trace_meta");
-  EXPECT_EQ(head.find("model")->string, "light_dark_1d");
-  EXPECT_EQ(head.find("actions")->items.size(), 5u);
+  const nlohmann::json head = nlohmann::json::parse(lines.front());
+  EXPECT_EQ(head.at("type").get<std::string>(), "trace_meta");
+  EXPECT_EQ(head.at("model").get<std::string>(), "light_dark_1d");
+  EXPECT_EQ(head.at("actions").size(), 5u);
   // Per (solver, run): the step records, in step order, add up to the run.
   std::map<std::pair<std::string, double>, std::pair<int, double>> per_run;
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    const JsonValue v = parse_json(lines[i]);
-    ASSERT_EQ(v.find("type")->string, "step");
-    auto& [steps, reward] = per_run[{v.find("solver")->string, v.find("run")->number}];
-    EXPECT_EQ(v.find("t")->number, steps);
+    const nlohmann::json v = nlohmann::json::parse(lines[i]);
+    ASSERT_EQ(v.at("type").get<std::string>(), "step");
+    auto& [steps, reward] = per_run[{v.at("solver").get<std::string>(), v.at("run").get<double>()}];
+    EXPECT_EQ(v.at("t").get<double>(), steps);
     ++steps;
-    reward += v.find("reward")->number;
-    EXPECT_EQ(v.find("state")->items.size(), 1u);
-    EXPECT_EQ(v.find("observation")->items.size(), 1u);
-    EXPECT_LE(v.find("belief")->items.size(), 5u);
-    EXPECT_GE(v.find("belief")->items.size(), 1u);
-    EXPECT_EQ(v.find("belief")->items[0].items.size(), 1u);
+    reward += v.at("reward").get<double>();
+    EXPECT_EQ(v.at("state").size(), 1u);
+    EXPECT_EQ(v.at("observation").size(), 1u);
+    EXPECT_LE(v.at("belief").size(), 5u);
+    EXPECT_GE(v.at("belief").size(), 1u);
+    EXPECT_EQ(v.at("belief")[0].size(), 1u);
   }
   ASSERT_EQ(per_run.size(), r.runs.size());
   for (const RunRecord& rec : r.runs) {
