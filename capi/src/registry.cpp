@@ -4,6 +4,7 @@
 
 #include "internal.hpp"
 #include "labecop/json_number.hpp"
+#include "labecop/json_text.hpp"
 #include "labecop/scenarios.hpp"
 
 #if defined(LABECOP_WITH_LUA) && __has_include("labecop/lua_model.hpp")
@@ -125,7 +126,8 @@ extern "C" LBC_API int lbc_registry_json(char* buf, size_t capacity, size_t* nee
     j["script_models"] = {
         {"available", loader != nullptr},
         {"options", params_json(loader ? loader->options : labecop::ParamTable{})}};
-    // Docs come from C++ and Lua sources; a stray invalid byte must not fail the listing.
-    return copy_text(j.dump(-1, ' ', false, Json::error_handler_t::replace), buf, capacity, needed);
+    // labecop's one number format; a stray invalid byte in a doc string
+    // (docs come from C++ and Lua sources) becomes U+FFFD, not a failure.
+    return copy_text(labecop::json_text(j), buf, capacity, needed);
   });
 }

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "json_writer.hpp"
+#include "labecop/json_text.hpp"
 #include "overrides.hpp"
 #include "schema.hpp"
 #include "toml_writer.hpp"
@@ -101,7 +102,7 @@ std::vector<ValidatedPoint> sweep_points(const CNode& root, const std::vector<Sw
     bool assigned = true;
     for (std::size_t a = 0; a < sweeps.size(); ++a) {
       const CNode& v = sweeps[a].values[index[a]];
-      assignment.push_back({sweeps[a].axis.key, node_toml(v), node_json(v).dump()});
+      assignment.push_back({sweeps[a].axis.key, node_toml(v), json_text(node_json(v))});
       if (std::string err = assign(tree, sweeps[a].axis.key, v, v.loc); !err.empty()) {
         diags.add(sweeps[a].key_loc, err);
         assigned = false;
