@@ -212,28 +212,20 @@ ObservationBranches::Lookup ObservationBranches::find_or_add(const ObservationDi
   return {index, true};
 }
 
-void add_discretisation_params(ParamTable& table) {
-  table.push_back(choice_param(
-      "discretisation.kind", "grid", {"grid", "distance"},
-      "how observations become tree branches: a grid of cells, or a Euclidean distance "
-      "threshold against each branch's first observation"));
-  table.push_back(real_list_param(
-      "discretisation.width", {1.0},
-      "grid cell width per observation component (one value applies to all)", 1e-300));
-  table.push_back(real_param(
-      "discretisation.threshold", 0.1,
-      "distance threshold, in observation units scaled to [0, 1] by the model's observation "
-      "bounds (unscaled components where a bound is infinite)",
-      0.0));
-}
-
-DiscretiserConfig discretiser_config(const Params& params) {
-  DiscretiserConfig config;
-  config.kind = params.string("discretisation.kind") == "distance" ? DiscretiserKind::distance
-                                                                   : DiscretiserKind::grid;
-  config.width = params.real_list("discretisation.width");
-  config.threshold = params.real("discretisation.threshold");
-  return config;
+const ParamBinder<DiscretiserConfig>& discretisation_params() {
+  static const ParamBinder<DiscretiserConfig> binder =
+      ParamBinder<DiscretiserConfig>()
+          .choice(&DiscretiserConfig::kind, "discretisation.kind",
+                  {{"grid", DiscretiserKind::grid}, {"distance", DiscretiserKind::distance}},
+                  "how observations become tree branches: a grid of cells, or a Euclidean "
+                  "distance threshold against each branch's first observation")
+          .real_list(&DiscretiserConfig::width, "discretisation.width",
+                     "grid cell width per observation component (one value applies to all)", 1e-300)
+          .real(&DiscretiserConfig::threshold, "discretisation.threshold",
+                "distance threshold, in observation units scaled to [0, 1] by the model's "
+                "observation bounds (unscaled components where a bound is infinite)",
+                0.0);
+  return binder;
 }
 
 }  // namespace labecop

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 #include "labecop/error.hpp"
 
@@ -11,11 +12,16 @@ namespace labecop {
 
 const char* param_type_name(ParamType type) {
   switch (type) {
-    case ParamType::real: return "real";
-    case ParamType::integer: return "integer";
-    case ParamType::boolean: return "boolean";
-    case ParamType::string: return "string";
-    case ParamType::real_list: return "real or list of reals";
+    case ParamType::real:
+      return "real";
+    case ParamType::integer:
+      return "integer";
+    case ParamType::boolean:
+      return "boolean";
+    case ParamType::string:
+      return "string";
+    case ParamType::real_list:
+      return "real or list of reals";
   }
   return "?";
 }
@@ -25,15 +31,15 @@ ParamSpec real_param(std::string name, double def, std::string doc, double min, 
 }
 ParamSpec int_param(std::string name, std::int64_t def, std::string doc, std::int64_t min,
                     std::int64_t max) {
-  return {std::move(name), ParamType::integer, def, std::move(doc), static_cast<double>(min),
-          static_cast<double>(max), {}};
+  return {std::move(name),          ParamType::integer,       def, std::move(doc),
+          static_cast<double>(min), static_cast<double>(max), {}};
 }
 ParamSpec bool_param(std::string name, bool def, std::string doc) {
   return {std::move(name), ParamType::boolean, def, std::move(doc), 0, 0, {}};
 }
 ParamSpec choice_param(std::string name, std::string def, std::vector<std::string> choices,
                        std::string doc) {
-  return {std::move(name), ParamType::string, std::move(def), std::move(doc), 0, 0,
+  return {std::move(name),   ParamType::string, std::move(def), std::move(doc), 0, 0,
           std::move(choices)};
 }
 ParamSpec string_param(std::string name, std::string def, std::string doc) {
@@ -90,8 +96,8 @@ bool in_range(const ParamSpec& spec, double x) { return x >= spec.min && x <= sp
 
 std::string check_param(const ParamSpec& spec, const ParamValue& raw) {
   const ParamValue value = coerce_param(spec, raw);
-  const std::string type_error = std::string("'") + spec.name + "' must be a " +
-                                 param_type_name(spec.type);
+  const std::string type_error =
+      std::string("'") + spec.name + "' must be a " + param_type_name(spec.type);
   switch (spec.type) {
     case ParamType::real: {
       const double* d = std::get_if<double>(&value);
@@ -136,8 +142,7 @@ std::string check_param(const ParamSpec& spec, const ParamValue& raw) {
 
 const ParamValue& Params::get(const std::string& name) const {
   auto it = values_.find(name);
-  if (it == values_.end())
-    throw Error(ErrorCode::not_found, "parameter '" + name + "' is not set");
+  if (it == values_.end()) throw Error(ErrorCode::not_found, "parameter '" + name + "' is not set");
   return it->second;
 }
 
@@ -182,8 +187,8 @@ Params Params::resolved(const ParamTable& table, const std::string& where) const
       std::vector<std::string> names;
       std::string valid;
       for (const auto& s : table) valid += (valid.empty() ? "" : ", ") + s.name;
-      throw Error(ErrorCode::config, "unknown parameter '" + name + "' of " + where +
-                                         "; valid parameters: " + valid);
+      throw Error(ErrorCode::config,
+                  "unknown parameter '" + name + "' of " + where + "; valid parameters: " + valid);
     }
     if (std::string why = check_param(*spec, value); !why.empty())
       throw Error(ErrorCode::config, where + ": " + why);
@@ -222,6 +227,18 @@ std::string format_param_value(const ParamValue& value) {
     }
   };
   return std::visit(Visitor{}, value);
+}
+
+void throw_param_out_of_field(const std::string& name, std::int64_t value, std::int64_t field_min,
+                              std::uint64_t field_max) {
+  throw Error(ErrorCode::config, "parameter '" + name + "' = " + std::to_string(value) +
+                                     " does not fit its field, which holds [" +
+                                     std::to_string(field_min) + ", " + std::to_string(field_max) +
+                                     "]");
+}
+
+void throw_bad_param_binding(const std::string& name, const std::string& why) {
+  throw std::logic_error("parameter '" + name + "' is bound wrongly: " + why);
 }
 
 }  // namespace labecop

@@ -15,7 +15,8 @@ constexpr double kHalfLog2Pi = 0.91893853320467274178;
 
 LightDark1D::LightDark1D(const LightDark1DConfig& config)
     : config_(config), terminal_(config.clamp + 1) {
-  if (config.init_min > config.init_max || config.clamp < std::max(-config.init_min, config.init_max))
+  if (config.init_min > config.init_max ||
+      config.clamp < std::max(-config.init_min, config.init_max))
     throw Error(ErrorCode::config, "light_dark_1d: the initial range must lie inside the clamp");
   // Breadth-first search from 0 over the clamped line gives the fewest moves.
   const int width = 2 * config.clamp + 1;
@@ -193,40 +194,37 @@ class LightDark1DFactory final : public ModelFactory {
   LightDark1DConfig config_;
 };
 
+const ParamBinder<LightDark1DConfig>& light_dark_1d_params() {
+  using C = LightDark1DConfig;
+  static const ParamBinder<C> binder =
+      ParamBinder<C>()
+          .real(&C::light, "light", "position of the light (smallest noise)")
+          .real(&C::sigma_min, "sigma_min", "observation std at the light", 1e-12)
+          .integer(&C::init_min, "init_min", "lowest initial position (uniform b0)")
+          .integer(&C::init_max, "init_max", "highest initial position (uniform b0)")
+          .integer(&C::clamp, "clamp", "positions are clamped to [-clamp, clamp]", 1, 100000)
+          .integer(&C::max_steps, "max_steps", "steps per run", 1)
+          .real(&C::discount, "discount", "discount factor", 0.0, 1.0)
+          .choice(&C::rollout_leaf, "leaf", {{"fo_value", false}, {"rollout", true}},
+                  "leaf estimate: the fully observable value V*(s), or random rollouts")
+          .choice(&C::constant_upper_bound, "upper_bound",
+                  {{"fo_value", false}, {"constant", true}},
+                  "DESPOT upper bound: V*(s), or the constant 100 (Sunberg's setting)")
+          .choice(&C::qmdp_default_policy, "lower_bound", {{"declare", false}, {"qmdp", true}},
+                  "DESPOT lower bound: the blind policy 'declare now', or QMDP rollouts ending "
+                  "in it");
+  return binder;
+}
+
 }  // namespace
 
 ScenarioInfo light_dark_1d_info() {
   ScenarioInfo info;
   info.name = "light_dark_1d";
   info.doc = "Sunberg's 1-D light-dark problem: 5 moves, light at 10, declare at 0";
-  info.params = {
-      real_param("light", 10.0, "position of the light (smallest noise)"),
-      real_param("sigma_min", 1e-4, "observation std at the light", 1e-12),
-      int_param("init_min", -30, "lowest initial position (uniform b0)"),
-      int_param("init_max", 30, "highest initial position (uniform b0)"),
-      int_param("clamp", 60, "positions are clamped to [-clamp, clamp]", 1, 100000),
-      int_param("max_steps", 100, "steps per run", 1),
-      real_param("discount", 0.95, "discount factor", 0.0, 1.0),
-      choice_param("leaf", "fo_value", {"fo_value", "rollout"},
-                   "leaf estimate: the fully observable value V*(s), or random rollouts"),
-      choice_param("upper_bound", "constant", {"fo_value", "constant"},
-                   "DESPOT upper bound: V*(s), or the constant 100 (Sunberg's setting)"),
-      choice_param("lower_bound", "declare", {"declare", "qmdp"},
-                   "DESPOT lower bound: the blind policy 'declare now', or QMDP rollouts ending "
-                   "in it"),
-  };
+  info.params = light_dark_1d_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    LightDark1DConfig c;
-    c.light = p.real("light");
-    c.sigma_min = p.real("sigma_min");
-    c.init_min = static_cast<int>(p.integer("init_min"));
-    c.init_max = static_cast<int>(p.integer("init_max"));
-    c.clamp = static_cast<int>(p.integer("clamp"));
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    c.discount = p.real("discount");
-    c.rollout_leaf = p.string("leaf") == "rollout";
-    c.constant_upper_bound = p.string("upper_bound") == "constant";
-    c.qmdp_default_policy = p.string("lower_bound") == "qmdp";
+    const LightDark1DConfig c = light_dark_1d_params().options(p);
     LightDark1D check(c);  // reject bad combinations at configuration time
     return std::make_shared<LightDark1DFactory>(c);
   };

@@ -273,37 +273,37 @@ class RockSampleFactory final : public ModelFactory {
   std::shared_ptr<const RockSample> prototype_;
 };
 
+const ParamBinder<RockSampleConfig>& rock_sample_params() {
+  using C = RockSampleConfig;
+  static const ParamBinder<C> binder =
+      ParamBinder<C>()
+          .integer(&C::size, "size", "the grid is size x size", 2, 20)
+          .integer(&C::rocks, "rocks",
+                   "number of rocks (published layouts: 4x4, 5x5, 5x7, 7x8, 11x11)", 1, 20)
+          .real(&C::half_efficiency_distance, "half_efficiency_distance",
+                "sensor half-efficiency distance", 1e-9)
+          .real(&C::discount, "discount", "discount factor", 0.0, 1.0)
+          .integer(&C::max_steps, "max_steps", "steps per run", 1)
+          .integer(&C::layout_seed, "layout_seed",
+                   "seed of the rock placement for sizes without a layout", 0)
+          .choice(&C::leaf, "leaf",
+                  {{"rollout", C::Leaf::rollout},
+                   {"legal_rollout", C::Leaf::legal_rollout},
+                   {"east", C::Leaf::east}},
+                  "leaf estimate: uniformly random rollouts; random rollouts over the legal "
+                  "moves and SAMPLE on a rock (no CHECK); or the value of going EAST");
+  return binder;
+}
+
 }  // namespace
 
 ScenarioInfo rock_sample_info() {
   ScenarioInfo info;
   info.name = "rock_sample";
   info.doc = "RockSample(n, k), the DESPOT code's variant: walls cost -100, EAST exits for +10";
-  info.params = {
-      int_param("size", 7, "the grid is size x size", 2, 20),
-      int_param("rocks", 8, "number of rocks (published layouts: 4x4, 5x5, 5x7, 7x8, 11x11)", 1,
-                20),
-      real_param("half_efficiency_distance", 20.0, "sensor half-efficiency distance", 1e-9),
-      real_param("discount", 0.95, "discount factor", 0.0, 1.0),
-      int_param("max_steps", 90, "steps per run", 1),
-      int_param("layout_seed", 1, "seed of the rock placement for sizes without a layout", 0),
-      choice_param("leaf", "rollout", {"rollout", "legal_rollout", "east"},
-                   "leaf estimate: uniformly random rollouts; random rollouts over the legal "
-                   "moves and SAMPLE on a rock (no CHECK); or the value of going EAST"),
-  };
+  info.params = rock_sample_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    RockSampleConfig c;
-    c.size = static_cast<int>(p.integer("size"));
-    c.rocks = static_cast<int>(p.integer("rocks"));
-    c.half_efficiency_distance = p.real("half_efficiency_distance");
-    c.discount = p.real("discount");
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    c.layout_seed = static_cast<std::uint64_t>(p.integer("layout_seed"));
-    const std::string leaf = p.string("leaf");
-    c.leaf = leaf == "east"            ? RockSampleConfig::Leaf::east
-             : leaf == "legal_rollout" ? RockSampleConfig::Leaf::legal_rollout
-                                       : RockSampleConfig::Leaf::rollout;
-    return std::make_shared<RockSampleFactory>(c);
+    return std::make_shared<RockSampleFactory>(rock_sample_params().options(p));
   };
   return info;
 }

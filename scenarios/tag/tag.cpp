@@ -270,21 +270,23 @@ class TagFactory final : public ModelFactory {
   std::shared_ptr<const Tag> prototype_;
 };
 
+const ParamBinder<TagConfig>& tag_params() {
+  static const ParamBinder<TagConfig> binder =
+      ParamBinder<TagConfig>()
+          .real(&TagConfig::discount, "discount", "discount factor", 0.0, 1.0)
+          .integer(&TagConfig::max_steps, "max_steps", "steps per run", 1);
+  return binder;
+}
+
 }  // namespace
 
 ScenarioInfo tag_info() {
   ScenarioInfo info;
   info.name = "tag";
   info.doc = "Tag, the DESPOT code's variant: 29 cells, the robot sees its own cell";
-  info.params = {
-      real_param("discount", 0.95, "discount factor", 0.0, 1.0),
-      int_param("max_steps", 90, "steps per run", 1),
-  };
+  info.params = tag_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    TagConfig c;
-    c.discount = p.real("discount");
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    return std::make_shared<TagFactory>(c);
+    return std::make_shared<TagFactory>(tag_params().options(p));
   };
   return info;
 }

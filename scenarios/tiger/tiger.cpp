@@ -62,6 +62,16 @@ class TigerFactory final : public ModelFactory {
   TigerConfig config_;
 };
 
+const ParamBinder<TigerConfig>& tiger_params() {
+  static const ParamBinder<TigerConfig> binder =
+      ParamBinder<TigerConfig>()
+          .integer(&TigerConfig::max_steps, "max_steps", "the horizon H (steps per run)", 1)
+          .real(&TigerConfig::discount, "discount", "discount factor", 0.0, 1.0)
+          .choice(&TigerConfig::zero_leaf, "leaf", {{"rollout", false}, {"zero", true}},
+                  "leaf estimate: random rollouts, or 0 (reads nothing)");
+  return binder;
+}
+
 }  // namespace
 
 ScenarioInfo tiger_info() {
@@ -70,18 +80,9 @@ ScenarioInfo tiger_info() {
   info.doc =
       "classic Tiger (Kaelbling et al.): listen (0.85 accurate) or open a door; opening resets "
       "the tiger, runs last exactly max_steps steps";
-  info.params = {
-      int_param("max_steps", 90, "the horizon H (steps per run)", 1),
-      real_param("discount", 0.95, "discount factor", 0.0, 1.0),
-      choice_param("leaf", "rollout", {"rollout", "zero"},
-                   "leaf estimate: random rollouts, or 0 (reads nothing)"),
-  };
+  info.params = tiger_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    TigerConfig c;
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    c.discount = p.real("discount");
-    c.zero_leaf = p.string("leaf") == "zero";
-    return std::make_shared<TigerFactory>(c);
+    return std::make_shared<TigerFactory>(tiger_params().options(p));
   };
   return info;
 }

@@ -239,18 +239,17 @@ TEST(Discretiser, NonInformativeActionMapsToOneReservedChild) {
 }
 
 TEST(Discretiser, ParamsRoundTrip) {
-  ParamTable table;
-  add_discretisation_params(table);
+  const ParamTable& table = discretisation_params().table();
   ASSERT_EQ(table.size(), 3u);
   Params p;
   p.set("discretisation.kind", std::string("distance"));
   p.set("discretisation.threshold", 0.25);
   p.set("discretisation.width", 2.0);  // a single number is a list of one
-  const DiscretiserConfig c = discretiser_config(p.resolved(table, "test"));
+  const DiscretiserConfig c = discretisation_params().options(p.resolved(table, "test"));
   EXPECT_EQ(c.kind, DiscretiserKind::distance);
   EXPECT_EQ(c.threshold, 0.25);
   EXPECT_EQ(c.width, std::vector<double>{2.0});
-  const DiscretiserConfig def = discretiser_config(Params{}.resolved(table, "test"));
+  const DiscretiserConfig def = discretisation_params().options(Params{}.resolved(table, "test"));
   EXPECT_EQ(def.kind, DiscretiserKind::grid);
   EXPECT_EQ(def.width, std::vector<double>{1.0});
   Params bad;

@@ -132,10 +132,9 @@ class ObservationBranches {
   std::uint32_t stride_ = 1;
 };
 
-// The discretisation.* parameters every branching solver declares, with
-// these defaults (the harness sweeps the granularity per problem).
-void add_discretisation_params(ParamTable& table);
-// The configuration from resolved parameters (kind, width, threshold).
-DiscretiserConfig discretiser_config(const Params& params);
+// The discretisation.* parameters (kind, width, threshold) every branching
+// solver declares, bound to DiscretiserConfig's fields; a solver's binder
+// takes them in with group() (the harness sweeps the granularity per problem).
+const ParamBinder<DiscretiserConfig>& discretisation_params();
 
 }  // namespace labecop

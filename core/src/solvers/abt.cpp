@@ -342,34 +342,40 @@ void AbtPlanner::keep_subtree(int new_root) {
   histories_.clear();
 }
 
-SolverInfo abt_info() {
+namespace {
+
+const ParamBinder<AbtOptions>& abt_params() {
+  static const ParamBinder<AbtOptions> binder =
+      ParamBinder<AbtOptions>()
+          .real(&AbtOptions::c, "c",
+                "UCB1 exploration constant (the paper's tuned values: 10 LightDark1D, 550 "
+                "Passage, 20 4DOF-Factory)",
+                0.0)
+          .integer(&AbtOptions::max_depth, "max_depth",
+                   "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0)
+          .choice(&AbtOptions::estimator, "estimator",
+                  {{"max", AbtEstimator::max}, {"mean", AbtEstimator::mean}},
+                  "belief value in backups: max over visited actions of mean Q (OPPT), or the "
+                  "visit-weighted mean of all samples (TAPIR's examples)")
+          .boolean(&AbtOptions::reuse_tree, "reuse_tree",
+                   "keep the subtree of the real action and observation across steps (OPPT); "
+                   "false rebuilds the tree at every step")
+          .group(&AbtOptions::discretisation, discretisation_params());
+  return binder;
+}
+
+}  // namespace
+
+SolverInfo abt_solver_info() {
   SolverInfo info;
   info.name = "abt";
   info.doc =
       "ABT (Kurniawati & Yadav 2013; OPPT's version): stored histories, UCB1 with an untried-"
       "action queue, frozen Bellman backups, tree reused across steps";
-  info.params = {
-      real_param("c", 2.0,
-                 "UCB1 exploration constant (the paper's tuned values: 10 LightDark1D, 550 "
-                 "Passage, 20 4DOF-Factory)",
-                 0.0),
-      int_param("max_depth", 0, "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0),
-      choice_param("estimator", "max", {"max", "mean"},
-                   "belief value in backups: max over visited actions of mean Q (OPPT), or the "
-                   "visit-weighted mean of all samples (TAPIR's examples)"),
-      bool_param("reuse_tree", true,
-                 "keep the subtree of the real action and observation across steps (OPPT); "
-                 "false rebuilds the tree at every step"),
-  };
-  add_discretisation_params(info.params);
+  info.params = abt_params().table();
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    AbtOptions o;
-    o.c = p.real("c");
-    o.max_depth = static_cast<int>(p.integer("max_depth"));
-    o.estimator = p.string("estimator") == "mean" ? AbtEstimator::mean : AbtEstimator::max;
-    o.reuse_tree = p.boolean("reuse_tree");
-    o.discretisation = discretiser_config(p);
-    return std::unique_ptr<Planner>(std::make_unique<AbtPlanner>(model, o, seed));
+    return std::unique_ptr<Planner>(
+        std::make_unique<AbtPlanner>(model, abt_params().options(p), seed));
   };
   return info;
 }

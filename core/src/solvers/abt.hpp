@@ -107,6 +107,6 @@ class AbtPlanner final : public Planner {
   PlanStats stats_;
 };
 
-SolverInfo abt_info();
+SolverInfo abt_solver_info();
 
 }  // namespace labecop

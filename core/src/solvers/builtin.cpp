@@ -11,11 +11,8 @@ namespace labecop {
 
 const std::vector<SolverInfo>& builtin_solvers() {
   static const std::vector<SolverInfo> all = {
-      labecop_solver_info(),
-      pomcpow_solver_info(),
-      pomcp_info(),
-      abt_info(),
-      despot_solver_info(),
+      labecop_solver_info(), pomcpow_solver_info(), pomcp_solver_info(),
+      abt_solver_info(),     despot_solver_info(),
   };
   return all;
 }

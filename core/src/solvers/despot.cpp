@@ -18,7 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, std::uint64_t seed)
     : model_(model),
       options_(options),
-      discretiser_(options.discretiser, model),
+      discretiser_(options.discretisation, model),
       rng_(seed),
       step_rng_(0),
       num_actions_(model.num_actions()),
@@ -507,30 +507,35 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   return action;
 }
 
+namespace {
+
+const ParamBinder<DespotOptions>& despot_params() {
+  static const ParamBinder<DespotOptions> binder =
+      ParamBinder<DespotOptions>()
+          .integer(&DespotOptions::num_scenarios, "num_scenarios",
+                   "K, scenarios sampled from the belief each step", 1)
+          .integer(&DespotOptions::search_depth, "search_depth",
+                   "D, the depth of the tree (the root has depth 0)", 1)
+          .real(&DespotOptions::lambda, "lambda", "regularisation constant (pruning_constant)", 0.0)
+          .real(&DespotOptions::xi, "xi", "target gap fraction in WEU", 0.0, 1.0)
+          .integer(&DespotOptions::max_policy_sim_len, "max_policy_sim_len",
+                   "steps of the default policy before its particle bound", 0)
+          .group(&DespotOptions::discretisation, discretisation_params());
+  return binder;
+}
+
+}  // namespace
+
 SolverInfo despot_solver_info() {
   SolverInfo info;
   info.name = "despot";
   info.doc =
       "AR-DESPOT as in the C++ code (Ye et al. 2017): K scenarios, weighted discounted bounds, "
       "lambda regularisation, WEU trials; observations branch by the discretiser";
-  info.params = {
-      int_param("num_scenarios", 500, "K, scenarios sampled from the belief each step", 1),
-      int_param("search_depth", 90, "D, the depth of the tree (the root has depth 0)", 1),
-      real_param("lambda", 0.01, "regularisation constant (pruning_constant)", 0.0),
-      real_param("xi", 0.95, "target gap fraction in WEU", 0.0, 1.0),
-      int_param("max_policy_sim_len", 90, "steps of the default policy before its particle bound",
-                0),
-  };
-  add_discretisation_params(info.params);
+  info.params = despot_params().table();
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    DespotOptions o;
-    o.num_scenarios = static_cast<int>(p.integer("num_scenarios"));
-    o.search_depth = static_cast<int>(p.integer("search_depth"));
-    o.lambda = p.real("lambda");
-    o.xi = p.real("xi");
-    o.max_policy_sim_len = static_cast<int>(p.integer("max_policy_sim_len"));
-    o.discretiser = discretiser_config(p);
-    return std::unique_ptr<Planner>(std::make_unique<DespotPlanner>(model, o, seed));
+    return std::unique_ptr<Planner>(
+        std::make_unique<DespotPlanner>(model, despot_params().options(p), seed));
   };
   return info;
 }

@@ -20,7 +20,7 @@ struct DespotOptions {
   double lambda = 0.01;         // regularisation (pruning constant)
   double xi = 0.95;             // target gap fraction of WEU
   int max_policy_sim_len = 90;  // steps of the default policy before its particle bound
-  DiscretiserConfig discretiser;
+  DiscretiserConfig discretisation;
 };
 
 class DespotPlanner final : public Planner {

@@ -527,40 +527,41 @@ void LabecopPlanner::stored_episode(std::uint32_t episode, std::vector<double>& 
   }
 }
 
+namespace {
+
+const ParamBinder<LabecopOptions>& labecop_params() {
+  static const ParamBinder<LabecopOptions> binder =
+      ParamBinder<LabecopOptions>()
+          .real(&LabecopOptions::c, "c", "UCB1 exploration constant", 0.0)
+          .integer(&LabecopOptions::max_depth, "max_depth",
+                   "depth cap (0: ceil(ln 0.01 / ln gamma)); capped by the steps left", 0)
+          .choice(&LabecopOptions::bellman_max, "backup",
+                  {{"bellman_max", true}, {"monte_carlo", false}},
+                  "value backup: Bellman max with frozen samples, or the Monte-Carlo return")
+          .boolean(&LabecopOptions::count_ended_in_nplus, "count_ended_in_nplus",
+                   "N+ and W(b) include episodes that end at the belief (the paper's definition)")
+          .choice(&LabecopOptions::final_max_visits, "final_action",
+                  {{"max_q", false}, {"max_visits", true}},
+                  "final action: largest root Q, or largest root weight")
+          .real(&LabecopOptions::trunc, "trunc",
+                "drop entries whose log-weight is this far below the maximum (approximation)", 0.0)
+          .integer(&LabecopOptions::max_extracted, "max_extracted",
+                   "keep a stratified subsample of at most this many entries per depth (0: all)", 0)
+          .boolean(&LabecopOptions::belief_leaf, "belief_leaf",
+                   "use the model's belief-level leaf estimate when it has one (e.g. passage)");
+  return binder;
+}
+
+}  // namespace
+
 SolverInfo labecop_solver_info() {
   SolverInfo info;
   info.name = "labecop";
   info.doc = "LABECOP: lazy belief extraction over stored episodes, no observation discretisation";
-  info.params = {
-      real_param("c", 1.0, "UCB1 exploration constant", 0.0),
-      int_param("max_depth", 0, "depth cap (0: ceil(ln 0.01 / ln gamma)); capped by the steps left",
-                0),
-      choice_param("backup", "bellman_max", {"bellman_max", "monte_carlo"},
-                   "value backup: Bellman max with frozen samples, or the Monte-Carlo return"),
-      bool_param("count_ended_in_nplus", true,
-                 "N+ and W(b) include episodes that end at the belief (the paper's definition)"),
-      choice_param("final_action", "max_q", {"max_q", "max_visits"},
-                   "final action: largest root Q, or largest root weight"),
-      real_param("trunc", std::numeric_limits<double>::infinity(),
-                 "drop entries whose log-weight is this far below the maximum (approximation)",
-                 0.0),
-      int_param("max_extracted", 0,
-                "keep a stratified subsample of at most this many entries per depth (0: all)", 0),
-      bool_param("belief_leaf", true,
-                 "use the model's belief-level leaf estimate when it has one (e.g. passage)"),
-  };
+  info.params = labecop_params().table();
   info.create = [](const Model& model, const Params& p,
                    std::uint64_t seed) -> std::unique_ptr<Planner> {
-    LabecopOptions o;
-    o.c = p.real("c");
-    o.max_depth = static_cast<int>(p.integer("max_depth"));
-    o.bellman_max = p.string("backup") == "bellman_max";
-    o.count_ended_in_nplus = p.boolean("count_ended_in_nplus");
-    o.final_max_visits = p.string("final_action") == "max_visits";
-    o.trunc = p.real("trunc");
-    o.max_extracted = static_cast<std::size_t>(p.integer("max_extracted"));
-    o.belief_leaf = p.boolean("belief_leaf");
-    return std::make_unique<LabecopPlanner>(model, o, seed);
+    return std::make_unique<LabecopPlanner>(model, labecop_params().options(p), seed);
   };
   return info;
 }

@@ -216,30 +216,36 @@ void PomcpPlanner::keep_subtree(int new_root) {
   spare_.clear();
 }
 
-SolverInfo pomcp_info() {
+namespace {
+
+const ParamBinder<PomcpOptions>& pomcp_params() {
+  static const ParamBinder<PomcpOptions> binder =
+      ParamBinder<PomcpOptions>()
+          .real(&PomcpOptions::c, "c",
+                "UCB1 exploration constant (the paper's tuned values: 40 LightDark1D, 400 "
+                "Passage, 20 4DOF-Factory)",
+                0.0)
+          .integer(&PomcpOptions::max_depth, "max_depth",
+                   "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0)
+          .boolean(&PomcpOptions::reuse_tree, "reuse_tree",
+                   "keep the subtree of the executed action and observation between steps (its "
+                   "statistics only; root particles always come from the belief filter)")
+          .group(&PomcpOptions::discretisation, discretisation_params());
+  return binder;
+}
+
+}  // namespace
+
+SolverInfo pomcp_solver_info() {
   SolverInfo info;
   info.name = "pomcp";
   info.doc =
       "POMCP (Silver & Veness 2010): UCB1 tree search over histories with discretised "
       "observation branches";
-  info.params = {
-      real_param("c", 1.0,
-                 "UCB1 exploration constant (the paper's tuned values: 40 LightDark1D, 400 "
-                 "Passage, 20 4DOF-Factory)",
-                 0.0),
-      int_param("max_depth", 0, "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0),
-      bool_param("reuse_tree", false,
-                 "keep the subtree of the executed action and observation between steps (its "
-                 "statistics only; root particles always come from the belief filter)"),
-  };
-  add_discretisation_params(info.params);
+  info.params = pomcp_params().table();
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    PomcpOptions o;
-    o.c = p.real("c");
-    o.max_depth = static_cast<int>(p.integer("max_depth"));
-    o.reuse_tree = p.boolean("reuse_tree");
-    o.discretisation = discretiser_config(p);
-    return std::unique_ptr<Planner>(std::make_unique<PomcpPlanner>(model, o, seed));
+    return std::unique_ptr<Planner>(
+        std::make_unique<PomcpPlanner>(model, pomcp_params().options(p), seed));
   };
   return info;
 }

@@ -86,6 +86,6 @@ class PomcpPlanner final : public Planner {
   PlanStats stats_;
 };
 
-SolverInfo pomcp_info();
+SolverInfo pomcp_solver_info();
 
 }  // namespace labecop

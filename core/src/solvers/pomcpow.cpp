@@ -343,31 +343,38 @@ std::int64_t PomcpowPlanner::root_generated_count(int action) const {
       generated_pool_[static_cast<std::size_t>(a_generated_[i])].size());
 }
 
+namespace {
+
+const ParamBinder<PomcpowOptions>& pomcpow_params() {
+  static const ParamBinder<PomcpowOptions> binder =
+      ParamBinder<PomcpowOptions>()
+          .real(&PomcpowOptions::c, "c",
+                "UCB exploration constant (paper: LightDark1D 80, Passage 500)", 0.0)
+          .real(&PomcpowOptions::k_o, "k_o",
+                "observation widening: a new child when n_children <= k_o * n^alpha_o", 0.0)
+          .real(&PomcpowOptions::alpha_o, "alpha_o", "observation widening exponent", 0.0, 1.0)
+          .integer(&PomcpowOptions::max_depth, "max_depth",
+                   "search depth cap; 0 = ceil(ln 0.01 / ln gamma)", 0)
+          .choice(&PomcpowOptions::resample_repeat, "repeat_observation",
+                  {{"matched", false}, {"resample", true}},
+                  "when widening repeats an observation: keep its child (the paper), or draw "
+                  "from generated(ha) (POMCPOW.jl; unbiased for informative discrete "
+                  "observations)");
+  return binder;
+}
+
+}  // namespace
+
 SolverInfo pomcpow_solver_info() {
   SolverInfo info;
   info.name = "pomcpow";
   info.doc =
       "POMCPOW: observation progressive widening over weighted particle collections "
       "(Sunberg & Kochenderfer 2018); discrete actions, no action widening";
-  info.params = {
-      real_param("c", 80.0, "UCB exploration constant (paper: LightDark1D 80, Passage 500)", 0.0),
-      real_param("k_o", 3.25,
-                 "observation widening: a new child when n_children <= k_o * n^alpha_o", 0.0),
-      real_param("alpha_o", 0.01, "observation widening exponent", 0.0, 1.0),
-      int_param("max_depth", 0, "search depth cap; 0 = ceil(ln 0.01 / ln gamma)", 0),
-      choice_param("repeat_observation", "matched", {"matched", "resample"},
-                   "when widening repeats an observation: keep its child (the paper), or draw "
-                   "from generated(ha) (POMCPOW.jl; unbiased for informative discrete "
-                   "observations)"),
-  };
+  info.params = pomcpow_params().table();
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    PomcpowOptions o;
-    o.c = p.real("c");
-    o.k_o = p.real("k_o");
-    o.alpha_o = p.real("alpha_o");
-    o.max_depth = static_cast<int>(p.integer("max_depth"));
-    o.resample_repeat = p.string("repeat_observation") == "resample";
-    return std::unique_ptr<Planner>(std::make_unique<PomcpowPlanner>(model, o, seed));
+    return std::unique_ptr<Planner>(
+        std::make_unique<PomcpowPlanner>(model, pomcpow_params().options(p), seed));
   };
   return info;
 }
