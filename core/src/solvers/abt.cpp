@@ -53,6 +53,14 @@ void AbtPlanner::Tree::add_block(int node, Rng* rng) {
   }
 }
 
+bool AbtPlanner::Tree::copy_block(const Tree& src, int from, int to) {
+  if (!src.expanded(from)) return false;
+  add_block(to, nullptr);
+  untried_left[static_cast<std::size_t>(block[static_cast<std::size_t>(to)])] =
+      src.untried_left[static_cast<std::size_t>(src.block[static_cast<std::size_t>(from)])];
+  return true;
+}
+
 void AbtPlanner::Histories::clear() {
   states.clear();
   observations.clear();
@@ -212,18 +220,7 @@ void AbtPlanner::backup(int first_entry, double last_value) {
   }
 }
 
-int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
-  const BudgetClock clock(budget);
-  if (belief.empty()) throw Error(ErrorCode::invalid, "abt: the belief has no particles");
-  stats_ = PlanStats{};
-  steps_left_ = steps_left;
-  depth_limit_ = std::min(max_depth_, steps_left);
-  leaf_.set_max_depth(depth_limit_);
-  if (!have_root_) {
-    tree_.clear();
-    tree_.add_node();
-    have_root_ = true;
-  }
+bool AbtPlanner::register_root_particles(const ParticleBelief& belief) {
   // The histories of earlier steps were dropped when the root moved; the
   // root's particles are this belief's, each a one-entry sequence (§5.4).
   histories_.clear();
@@ -245,7 +242,36 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
     }
     root_particles_.push_back(e);
   }
+  return weighted;
+}
 
+int AbtPlanner::draw_root_particle(bool weighted) {
+  std::size_t k;
+  if (weighted) {
+    const double u = rng_.uniform() * root_cumulative_.back();
+    k = std::min(static_cast<std::size_t>(
+                     std::upper_bound(root_cumulative_.begin(), root_cumulative_.end(), u) -
+                     root_cumulative_.begin()),
+                 root_particles_.size() - 1);
+  } else {
+    k = static_cast<std::size_t>(rng_.below(root_particles_.size()));
+  }
+  return root_particles_[k];
+}
+
+int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
+  const BudgetClock clock(budget);
+  if (belief.empty()) throw Error(ErrorCode::invalid, "abt: the belief has no particles");
+  stats_ = PlanStats{};
+  steps_left_ = steps_left;
+  depth_limit_ = std::min(max_depth_, steps_left);
+  leaf_.set_max_depth(depth_limit_);
+  if (!have_root_) {
+    tree_.clear();
+    tree_.add_node();
+    have_root_ = true;
+  }
+  const bool weighted = register_root_particles(belief);
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {
     ++episodes;  // one single_search (§1.2)
@@ -253,38 +279,20 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
       ++stats_.terminal_samples;  // every root particle is terminal: nothing to search
       continue;
     }
-    std::size_t k;
-    if (weighted) {
-      const double u = rng_.uniform() * root_cumulative_.back();
-      k = std::min(static_cast<std::size_t>(
-                       std::upper_bound(root_cumulative_.begin(), root_cumulative_.end(), u) -
-                       root_cumulative_.begin()),
-                   root_particles_.size() - 1);
-    } else {
-      k = static_cast<std::size_t>(rng_.below(root_particles_.size()));
-    }
-    single_search(root_particles_[k]);
+    single_search(draw_root_particle(weighted));
   }
 
   stats_.episodes = episodes;
   stats_.root_q.assign(static_cast<std::size_t>(num_actions_),
                        std::numeric_limits<double>::quiet_NaN());
   stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
-  tree_search::RandomArgmax best;
-  for (int a = 0; tree_.expanded(0) && a < num_actions_; ++a) {
-    const std::size_t ba = tree_.slot(0, a);
-    const std::int64_t n = tree_.visits[ba];
-    stats_.root_weight[static_cast<std::size_t>(a)] = static_cast<double>(n);
-    if (n == 0) continue;
-    const double q = tree_.total_q[ba] / static_cast<double>(n);
-    stats_.root_q[static_cast<std::size_t>(a)] = q;
-    best.offer(a, q, rng_);
-  }
-  stats_.action = best.best();
-  if (stats_.action < 0) {
-    stats_.fallback_action = true;
-    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
-  }
+  tree_search::choose_root_action(
+      stats_, num_actions_, rng_,
+      [&](int a) { return tree_.expanded(0) ? tree_.visits[tree_.slot(0, a)] : std::int64_t{0}; },
+      [&](int a) {
+        const std::size_t ba = tree_.slot(0, a);
+        return tree_.total_q[ba] / static_cast<double>(tree_.visits[ba]);
+      });
   stats_.plan_time_s = clock.elapsed_s();
   return stats_.action;
 }
@@ -306,39 +314,9 @@ void AbtPlanner::observe(int action, std::span<const double> o, const ParticleBe
 }
 
 void AbtPlanner::keep_subtree(int new_root) {
-  // Copy the subtree breadth-first into the spare arena (ids in visit order).
   // Every stored sequence passes through the old root, so none survives: the
   // statistics stay, the particle lists empty (§5.4 step 3).
-  spare_.clear();
-  queue_.clear();
-  queue_.push_back(new_root);
-  int next_id = 1;
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const int old_node = queue_[head];
-    const int id = spare_.add_node();
-    const auto from_node = static_cast<std::size_t>(old_node),
-               to_node = static_cast<std::size_t>(id);
-    spare_.value[to_node] = tree_.value[from_node];
-    spare_.edge_visits[to_node] = tree_.edge_visits[from_node];
-    if (!tree_.expanded(old_node)) continue;
-    spare_.add_block(id, nullptr);  // the queue is copied below
-    spare_.untried_left[static_cast<std::size_t>(spare_.block[to_node])] =
-        tree_.untried_left[static_cast<std::size_t>(tree_.block[from_node])];
-    for (int a = 0; a < num_actions_; ++a) {
-      const std::size_t from = tree_.slot(old_node, a), to = spare_.slot(id, a);
-      spare_.visits[to] = tree_.visits[from];
-      spare_.total_q[to] = tree_.total_q[from];
-      spare_.untried[to] = tree_.untried[from];
-      ObservationBranches& branches = spare_.branches[to];
-      branches = tree_.branches[from];
-      for (int i = 0; i < branches.size(); ++i) {
-        queue_.push_back(branches.child(i));
-        branches.set_child(i, next_id++);
-      }
-    }
-  }
-  std::swap(tree_, spare_);
-  spare_.clear();
+  tree_search::reroot(tree_, spare_, new_root, num_actions_, queue_);
   histories_.clear();
 }
 

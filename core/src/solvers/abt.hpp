@@ -8,6 +8,7 @@
 #include "labecop/discretiser.hpp"
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
+#include "tree_reroot.hpp"
 #include "tree_search_util.hpp"
 
 namespace labecop {
@@ -57,6 +58,18 @@ class AbtPlanner final : public Planner {
     std::vector<ObservationBranches> branches;  // observation mapping of (b, a)
     int add_node();
     void add_block(int node, Rng* rng);  // rng: shuffle the queue; nullptr: leave it
+    // Hooks of tree_search::reroot; the untried-action queue is copied, not redrawn.
+    void copy_node(const Tree& src, int from, int to) {
+      const auto f = static_cast<std::size_t>(from), t = static_cast<std::size_t>(to);
+      value[t] = src.value[f];
+      edge_visits[t] = src.edge_visits[f];
+    }
+    bool copy_block(const Tree& src, int from, int to);
+    void copy_slot(const Tree& src, std::size_t from, std::size_t to) {
+      visits[to] = src.visits[from];
+      total_q[to] = src.total_q[from];
+      untried[to] = src.untried[from];
+    }
     bool expanded(int node) const { return block[static_cast<std::size_t>(node)] >= 0; }
     std::size_t slot(int node, int action) const {
       return static_cast<std::size_t>(block[static_cast<std::size_t>(node)]) *
@@ -78,6 +91,11 @@ class AbtPlanner final : public Planner {
   };
 
   int add_entry(std::span<const double> s, int node);
+  // The belief's particles as one-entry sequences at the root; the
+  // non-terminal ones (with positive weight) become root_particles_.
+  // Returns whether the draw among them is by weight.
+  bool register_root_particles(const ParticleBelief& belief);
+  int draw_root_particle(bool weighted);  // an entry id of root_particles_
   void single_search(int root_particle);
   void backup(int first_entry, double last_value);
   int select_action(int node);

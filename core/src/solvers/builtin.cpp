@@ -1,5 +1,6 @@
 // The solvers that ship with core, in the order `labecop-cli list` shows them:
-// labecop, pomcpow, pomcp, abt, despot.
+// labecop (LABECOP), pomcpow, pomcp, abt, despot. Each solver's file defines
+// its <name>_solver_info().
 #include "abt.hpp"
 #include "despot.hpp"
 #include "labecop/planner.hpp"

@@ -412,15 +412,7 @@ double DespotPlanner::root_q_upper(int action) const {
   return q_upper_[static_cast<std::size_t>(v_first_q_[0] + action)];
 }
 
-int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
-  BudgetClock clock(budget);  // covers sampling, the streams and the root bounds too
-  stats_ = PlanStats{};
-  stats_.root_q.assign(static_cast<std::size_t>(num_actions_), kNaN);
-  stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
-  root_trials_.assign(static_cast<std::size_t>(num_actions_), 0);
-  trial_depth_ = 0;
-  if (belief.empty()) throw Error(ErrorCode::invalid, "despot: empty belief");
-
+void DespotPlanner::clear_tree() {
   v_depth_.clear();
   v_parent_q_.clear();
   v_first_q_.clear();
@@ -440,7 +432,9 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   q_utility_upper_.clear();
   p_states_.clear();
   p_scenarios_.clear();
+}
 
+bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
   // K scenarios: systematic resampling of the non-terminal particles, then
   // shuffled (ParticleBelief::Sample in the C++ code), each of weight 1/K.
   root_log_weights_.assign(belief.log_weights().begin(), belief.log_weights().end());
@@ -449,13 +443,7 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     if (model_.is_terminal(belief.state(i))) root_log_weights_[i] = -kInf;
     any = any || root_log_weights_[i] > -kInf;
   }
-  if (!any) {
-    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
-    stats_.fallback_action = true;
-    stats_.terminal_samples = static_cast<std::int64_t>(belief.size());
-    stats_.plan_time_s = clock.elapsed_s();
-    return stats_.action;
-  }
+  if (!any) return false;
   const auto k = static_cast<std::size_t>(options_.num_scenarios);
   systematic_resample(root_log_weights_, k, rng_, sample_index_);
   for (std::size_t i = k; i > 1; --i) std::swap(sample_index_[i - 1], sample_index_[rng_.below(i)]);
@@ -464,10 +452,10 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     p_states_.insert(p_states_.end(), s.begin(), s.end());
     p_scenarios_.push_back(static_cast<std::int32_t>(i));
   }
-  draw_streams(steps_left);  // a fresh K x D table of uniforms every step
-  new_vnode(0, -1, 0, k);
-  init_bounds(0);
+  return true;
+}
 
+std::int64_t DespotPlanner::run_trials(const Budget& budget, const BudgetClock& clock) {
   std::int64_t trials = 0;
   const bool unlimited = budget.episodes <= 0 && budget.time_s <= 0.0;
   do {
@@ -480,7 +468,10 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
             budget.time_s)
       break;
   } while (gap(0) > 1e-6);
+  return trials;
+}
 
+int DespotPlanner::best_root_action() {
   // The best lower bound among the root's actions, unless the default move is better.
   int action = -1;
   double best = -kInf;
@@ -500,11 +491,35 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     stats_.fallback_action = true;  // no trial expanded the root: the default move decides
   }
   if (v_default_value_[0] > best) action = v_default_action_[0];
-  stats_.action = action;
-  stats_.episodes = trials;
+  return action;
+}
+
+int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
+  BudgetClock clock(budget);  // covers sampling, the streams and the root bounds too
+  stats_ = PlanStats{};
+  stats_.root_q.assign(static_cast<std::size_t>(num_actions_), kNaN);
+  stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
+  root_trials_.assign(static_cast<std::size_t>(num_actions_), 0);
+  trial_depth_ = 0;
+  if (belief.empty()) throw Error(ErrorCode::invalid, "despot: empty belief");
+
+  clear_tree();
+  if (!sample_scenarios(belief)) {
+    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
+    stats_.fallback_action = true;
+    stats_.terminal_samples = static_cast<std::int64_t>(belief.size());
+    stats_.plan_time_s = clock.elapsed_s();
+    return stats_.action;
+  }
+  draw_streams(steps_left);  // a fresh K x D table of uniforms every step
+  new_vnode(0, -1, 0, static_cast<std::size_t>(options_.num_scenarios));
+  init_bounds(0);
+
+  stats_.episodes = run_trials(budget, clock);
+  stats_.action = best_root_action();
   stats_.max_depth_reached = trial_depth_ + 1;  // section-0 depth: the root is 1
   stats_.plan_time_s = clock.elapsed_s();
-  return action;
+  return stats_.action;
 }
 
 namespace {

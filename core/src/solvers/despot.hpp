@@ -75,6 +75,12 @@ class DespotPlanner final : public Planner {
   void partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
                  std::vector<std::int32_t>& order, std::vector<std::int32_t>& offsets);
 
+  void clear_tree();
+  // Fills the root's K particles; false when every belief particle is terminal.
+  bool sample_scenarios(const ParticleBelief& belief);
+  std::int64_t run_trials(const Budget& budget, const BudgetClock& clock);
+  int best_root_action();  // also fills the root statistics of stats_
+
   int new_vnode(int depth, int parent_q, std::size_t particle_begin, std::size_t count);
   void init_bounds(int v);
   void expand(int v);

@@ -229,9 +229,15 @@ void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, cons
       next.logw.push_back(at.logw[i]);
     }
   }
-  const std::size_t n = next.slots.size();
-  if (n == 0) return;
+  if (next.slots.empty()) return;
+  reweight(to, action, o, next);
+  drop_negligible(next);
+  if (options_.max_extracted > 0 && next.slots.size() > options_.max_extracted) subsample(next);
+}
 
+void LabecopPlanner::reweight(const Node& to, int action, std::span<const double> o,
+                              DepthScratch& next) {
+  const std::size_t n = next.slots.size();
   if (model_.is_observation_informative(action) && to.pred_ok[next.slots[0]]) {
     // Cached predictions: no model call in the hot loop.
     for (std::size_t i = 0; i < n; ++i) {
@@ -255,7 +261,10 @@ void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, cons
     for (std::size_t i = 0; i < n; ++i) next.logw[i] += batch_logz_[i];
     reweighted_ += n;
   }
+}
 
+void LabecopPlanner::drop_negligible(DepthScratch& next) const {
+  const std::size_t n = next.slots.size();
   // Entries with weight 0 leave the active list for the rest of this episode.
   // The depth's maximum is needed here only for the optional truncation;
   // compute_stats takes it anyway, so skip the extra pass when it is off.
@@ -274,22 +283,23 @@ void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, cons
   }
   next.slots.resize(kept);
   next.logw.resize(kept);
+}
 
-  if (options_.max_extracted > 0 && kept > options_.max_extracted) {
-    // Stratified subsample; each kept entry stands for kept / m entries.
-    const std::size_t m = options_.max_extracted;
-    const double stride = static_cast<double>(kept) / static_cast<double>(m);
-    const double offset = rng_.uniform() * stride;
-    const double boost = std::log(stride);
-    for (std::size_t i = 0; i < m; ++i) {
-      const auto src =
-          std::min(kept - 1, static_cast<std::size_t>(offset + stride * static_cast<double>(i)));
-      next.slots[i] = next.slots[src];
-      next.logw[i] = next.logw[src] + boost;
-    }
-    next.slots.resize(m);
-    next.logw.resize(m);
+void LabecopPlanner::subsample(DepthScratch& next) {
+  // Stratified subsample; each kept entry stands for kept / m entries.
+  const std::size_t kept = next.slots.size();
+  const std::size_t m = options_.max_extracted;
+  const double stride = static_cast<double>(kept) / static_cast<double>(m);
+  const double offset = rng_.uniform() * stride;
+  const double boost = std::log(stride);
+  for (std::size_t i = 0; i < m; ++i) {
+    const auto src =
+        std::min(kept - 1, static_cast<std::size_t>(offset + stride * static_cast<double>(i)));
+    next.slots[i] = next.slots[src];
+    next.logw[i] = next.logw[src] + boost;
   }
+  next.slots.resize(m);
+  next.logw.resize(m);
 }
 
 void LabecopPlanner::sample_episode() {
@@ -305,44 +315,31 @@ void LabecopPlanner::sample_episode() {
   episode_obs_.clear();
   episode_actions_.clear();
 
-  Leaf leaf = Leaf::heuristic;
+  Leaf leaf = descend(log_w0);
+  const int length = static_cast<int>(episode_actions_.size());
+  if (length >= steps_left_) leaf = Leaf::end_of_run;  // the run really ends there
+  back_up(length, leaf_value(leaf, length));
+  insert_episode(length, log_w0);
+}
+
+LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
   std::int32_t node = 0;
   double self_logw = log_w0;
-  for (int d = 1;; ++d) {
-    if (d > depth_limit_) break;  // the leaf rule below decides between 0 and the heuristic
+  // Past depth_limit_ the leaf rule of sample_episode decides between 0 and the heuristic.
+  for (int d = 1; d <= depth_limit_; ++d) {
     DepthScratch& at = depth_[static_cast<std::size_t>(d - 1)];
-    if (d == 1) {
-      // Root statistics are kept incrementally: selection is O(|A|).
-      at.stats.shift = 0.0;
-      at.stats.wsum = root_wsum_;
-      at.stats.ssum = root_ssum_;
-      at.stats.wtot = root_wtot_;
-      at.stats.nplus = options_.count_ended_in_nplus ? root_entries_ : root_entries_ - root_ended_;
-    } else {
+    if (d == 1)
+      load_root_stats(at.stats);
+    else
       compute_stats(nodes_[static_cast<std::size_t>(node)], at);
-    }
     stats_.max_depth_reached = std::max(stats_.max_depth_reached, d);
     const ActionChoice choice = select_action(at.stats, options_.c, rng_, ties_);
     at.action = choice.action;
     at.self_logw = self_logw;
-
-    const std::span<const double> s(episode_states_.data() + (episode_states_.size() - dim_), dim_);
-    const StepResult r = model_.step(s, choice.action, rng_, next_state_, obs_);
-    if (!std::isfinite(r.reward))
-      throw Error(ErrorCode::model, "model '" + model_.name() + "' returned a non-finite reward");
+    const StepResult r = step_episode(choice.action, self_logw);
     at.reward = r.reward;
-    episode_actions_.push_back(choice.action);
-    episode_states_.insert(episode_states_.end(), next_state_.begin(), next_state_.end());
-    episode_obs_.insert(episode_obs_.end(), obs_.begin(), obs_.end());
-    if (model_.is_observation_informative(choice.action))
-      self_logw += checked_log_density(model_.obs_log_density(next_state_, choice.action, obs_),
-                                       model_, choice.action);
-
-    if (r.terminal) {
-      leaf = Leaf::terminal;
-      break;
-    }
-    if (choice.unvisited) break;
+    if (r.terminal) return Leaf::terminal;
+    if (choice.unvisited) return Leaf::heuristic;
     const std::int32_t child =
         nodes_[static_cast<std::size_t>(node)].child[static_cast<std::size_t>(choice.action)];
     extract_into(nodes_[static_cast<std::size_t>(node)], at,
@@ -350,10 +347,34 @@ void LabecopPlanner::sample_episode() {
                  depth_[static_cast<std::size_t>(d)]);
     node = child;
   }
+  return Leaf::heuristic;
+}
 
-  const int length = static_cast<int>(episode_actions_.size());
-  if (length >= steps_left_) leaf = Leaf::end_of_run;  // the run really ends there
-  double value = leaf_value(leaf, length);
+void LabecopPlanner::load_root_stats(BeliefStats& stats) const {
+  // Root statistics are kept incrementally: selection is O(|A|).
+  stats.shift = 0.0;
+  stats.wsum = root_wsum_;
+  stats.ssum = root_ssum_;
+  stats.wtot = root_wtot_;
+  stats.nplus = options_.count_ended_in_nplus ? root_entries_ : root_entries_ - root_ended_;
+}
+
+StepResult LabecopPlanner::step_episode(int action, double& self_logw) {
+  const std::span<const double> s(episode_states_.data() + (episode_states_.size() - dim_), dim_);
+  const StepResult r = model_.step(s, action, rng_, next_state_, obs_);
+  if (!std::isfinite(r.reward))
+    throw Error(ErrorCode::model, "model '" + model_.name() + "' returned a non-finite reward");
+  episode_actions_.push_back(action);
+  episode_states_.insert(episode_states_.end(), next_state_.begin(), next_state_.end());
+  episode_obs_.insert(episode_obs_.end(), obs_.begin(), obs_.end());
+  if (model_.is_observation_informative(action))
+    self_logw +=
+        checked_log_density(model_.obs_log_density(next_state_, action, obs_), model_, action);
+  return r;
+}
+
+void LabecopPlanner::back_up(int length, double leaf) {
+  double value = leaf;
   const double gamma = model_.discount();
   // Backup (spec §2.7): V_L = r_L + γ V_leaf; above it Bellman-max over the
   // belief this episode extracted at the next depth, own sample included.
@@ -367,7 +388,6 @@ void LabecopPlanner::sample_episode() {
     value = at.reward + gamma * next;
     at.value = value;
   }
-  insert_episode(length, log_w0);
 }
 
 double LabecopPlanner::leaf_value(Leaf leaf, int length) {

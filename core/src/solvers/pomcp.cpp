@@ -39,6 +39,12 @@ void PomcpPlanner::Tree::add_block(int node) {
   }
 }
 
+bool PomcpPlanner::Tree::copy_block(const Tree& src, int from, int to) {
+  const bool expanded = src.block[static_cast<std::size_t>(from)] >= 0;
+  if (expanded || to == 0) add_block(to);  // the new root always has its action children
+  return expanded;
+}
+
 PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std::uint64_t seed)
     : model_(model),
       options_(options),
@@ -152,20 +158,9 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
   stats_.root_q.assign(static_cast<std::size_t>(num_actions_),
                        std::numeric_limits<double>::quiet_NaN());
   stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
-  tree_search::RandomArgmax best;
-  for (int a = 0; a < num_actions_; ++a) {
-    const std::size_t ha = tree_.slot(0, a);
-    const std::int64_t n = tree_.action_visits[ha];
-    stats_.root_weight[ha] = static_cast<double>(n);
-    if (n == 0) continue;
-    stats_.root_q[ha] = tree_.action_value[ha];
-    best.offer(a, tree_.action_value[ha], rng_);
-  }
-  stats_.action = best.best();
-  if (stats_.action < 0) {
-    stats_.fallback_action = true;
-    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
-  }
+  tree_search::choose_root_action(
+      stats_, num_actions_, rng_, [&](int a) { return tree_.action_visits[tree_.slot(0, a)]; },
+      [&](int a) { return tree_.action_value[tree_.slot(0, a)]; });
   stats_.plan_time_s = clock.elapsed_s();
   return stats_.action;
 }
@@ -187,33 +182,7 @@ void PomcpPlanner::observe(int action, std::span<const double> o, const Particle
 }
 
 void PomcpPlanner::keep_subtree(int new_root) {
-  // Copy the subtree breadth-first into the spare arena (ids in visit order),
-  // so the arena never accumulates the discarded rest of the tree.
-  spare_.clear();
-  queue_.clear();
-  queue_.push_back(new_root);
-  int next_id = 1;
-  for (std::size_t head = 0; head < queue_.size(); ++head) {
-    const int old_node = queue_[head];
-    const int id = spare_.add_node();
-    spare_.visits[static_cast<std::size_t>(id)] = tree_.visits[static_cast<std::size_t>(old_node)];
-    if (tree_.block[static_cast<std::size_t>(old_node)] < 0 && id != 0) continue;
-    spare_.add_block(id);  // the root always has its action children
-    if (tree_.block[static_cast<std::size_t>(old_node)] < 0) continue;
-    for (int a = 0; a < num_actions_; ++a) {
-      const std::size_t from = tree_.slot(old_node, a), to = spare_.slot(id, a);
-      spare_.action_visits[to] = tree_.action_visits[from];
-      spare_.action_value[to] = tree_.action_value[from];
-      ObservationBranches& branches = spare_.branches[to];
-      branches = tree_.branches[from];
-      for (int i = 0; i < branches.size(); ++i) {
-        queue_.push_back(branches.child(i));
-        branches.set_child(i, next_id++);
-      }
-    }
-  }
-  std::swap(tree_, spare_);
-  spare_.clear();
+  tree_search::reroot(tree_, spare_, new_root, num_actions_, queue_);
 }
 
 namespace {

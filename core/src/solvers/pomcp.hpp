@@ -8,6 +8,7 @@
 #include "labecop/discretiser.hpp"
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
+#include "tree_reroot.hpp"
 #include "tree_search_util.hpp"
 
 namespace labecop {
@@ -46,6 +47,15 @@ class PomcpPlanner final : public Planner {
     std::vector<ObservationBranches> branches;  // children of ha by discretised o
     int add_node();
     void add_block(int node);
+    // Hooks of tree_search::reroot.
+    void copy_node(const Tree& src, int from, int to) {
+      visits[static_cast<std::size_t>(to)] = src.visits[static_cast<std::size_t>(from)];
+    }
+    bool copy_block(const Tree& src, int from, int to);
+    void copy_slot(const Tree& src, std::size_t from, std::size_t to) {
+      action_visits[to] = src.action_visits[from];
+      action_value[to] = src.action_value[from];
+    }
     std::size_t slot(int node, int action) const {
       return static_cast<std::size_t>(block[static_cast<std::size_t>(node)]) *
                  static_cast<std::size_t>(num_actions) +

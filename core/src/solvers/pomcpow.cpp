@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "labecop/error.hpp"
+#include "tree_search_util.hpp"
 
 namespace labecop {
 
@@ -289,35 +290,17 @@ int PomcpowPlanner::plan(const ParticleBelief& belief, const Budget& budget, int
     simulate(0, s, -1, 1);
   }
 
-  // MaxQ over the visited root actions (judgement call 4), ties at random.
-  int best = -1, ties = 0;
-  double best_v = -kInf;
+  // MaxQ over the visited root actions (judgement call 4), ties at random;
+  // when no simulation informed the choice (every root sample was terminal,
+  // or no budget), say so instead of failing (solvers.md §3.3).
   const int first = h_first_action_[0];
-  if (first >= 0) {
-    for (int a = 0; a < num_actions_; ++a) {
-      const auto i = static_cast<std::size_t>(first + a);
-      if (a_n_[i] == 0) continue;
-      stats_.root_q[static_cast<std::size_t>(a)] = a_v_[i];
-      stats_.root_weight[static_cast<std::size_t>(a)] = static_cast<double>(a_n_[i]);
-      if (best < 0 || a_v_[i] > best_v) {
-        best = a;
-        best_v = a_v_[i];
-        ties = 1;
-      } else if (a_v_[i] == best_v && rng_.below(static_cast<std::uint64_t>(++ties)) == 0) {
-        best = a;
-      }
-    }
-  }
-  if (best < 0) {
-    // No simulation informed the choice (every root sample was terminal, or
-    // no budget): say so instead of failing (solvers.md §3.3).
-    best = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
-    stats_.fallback_action = true;
-  }
-  stats_.action = best;
+  tree_search::choose_root_action(
+      stats_, num_actions_, rng_,
+      [&](int a) { return first >= 0 ? a_n_[static_cast<std::size_t>(first + a)] : 0; },
+      [&](int a) { return a_v_[static_cast<std::size_t>(first + a)]; });
   stats_.episodes = iterations;
   stats_.plan_time_s = clock.elapsed_s();
-  return best;
+  return stats_.action;
 }
 
 int PomcpowPlanner::root_observation_children(int action) const {

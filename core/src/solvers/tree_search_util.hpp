@@ -1,4 +1,4 @@
-// Small pieces shared by the observation-branching tree solvers (POMCP, ABT).
+// Small pieces shared by the UCB tree solvers (POMCP, ABT, POMCPOW).
 #pragma once
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "labecop/belief.hpp"
+#include "labecop/planner.hpp"
 #include "labecop/rng.hpp"
 
 namespace labecop::tree_search {
@@ -66,6 +67,31 @@ class RandomArgmax {
 inline double ucb1(double q, std::int64_t n, double log_total, double c) {
   if (n == 0) return std::numeric_limits<double>::infinity();
   return q + c * std::sqrt(log_total / static_cast<double>(n));
+}
+
+// The final action of a tree search: the largest mean return among the
+// visited root actions, ties at random; a uniformly random action, flagged as
+// a fallback, when no action was visited. Fills stats.root_q and root_weight
+// (already sized to num_actions: NaN and 0 stay for unvisited actions).
+// visits(a) and q(a) read the solver's root statistics; q is asked only when
+// visits(a) > 0.
+template <class Visits, class MeanReturn>
+void choose_root_action(PlanStats& stats, int num_actions, Rng& rng, Visits visits, MeanReturn q) {
+  RandomArgmax best;
+  for (int a = 0; a < num_actions; ++a) {
+    const std::int64_t n = visits(a);
+    const auto i = static_cast<std::size_t>(a);
+    stats.root_weight[i] = static_cast<double>(n);
+    if (n == 0) continue;
+    const double value = q(a);
+    stats.root_q[i] = value;
+    best.offer(a, value, rng);
+  }
+  stats.action = best.best();
+  if (stats.action < 0) {
+    stats.fallback_action = true;
+    stats.action = static_cast<int>(rng.below(static_cast<std::uint64_t>(num_actions)));
+  }
 }
 
 }  // namespace labecop::tree_search

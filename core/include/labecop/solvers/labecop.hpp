@@ -6,6 +6,10 @@
 // the new episode's observations only change their weights. So extracting the
 // belief at the next depth is a walk over one child's entries, re-weighted in
 // log space by log Z of the new episode's observation.
+//
+// "labecop" also names the library and its namespace; in C++ the solver is
+// LabecopPlanner / LabecopOptions / labecop_solver_info(), in TOML the solver
+// "labecop", and comments write the algorithm as LABECOP.
 #pragma once
 
 #include <cstdint>
@@ -21,20 +25,20 @@
 namespace labecop {
 
 struct LabecopOptions {
-  double c = 1.0;                 // UCB constant
-  int max_depth = 0;              // 0: ceil(ln 0.01 / ln γ)
-  bool bellman_max = true;        // backup = bellman_max | monte_carlo
+  double c = 1.0;           // UCB constant
+  int max_depth = 0;        // 0: ceil(ln 0.01 / ln γ)
+  bool bellman_max = true;  // backup = bellman_max | monte_carlo
   bool count_ended_in_nplus = true;
-  bool final_max_visits = false;  // final_action = max_q | max_visits
+  bool final_max_visits = false;                           // final_action = max_q | max_visits
   double trunc = std::numeric_limits<double>::infinity();  // relative log-weight truncation
-  std::size_t max_extracted = 0;  // 0: unlimited
-  bool belief_leaf = true;        // use the model's belief-level leaf when it has one
+  std::size_t max_extracted = 0;                           // 0: unlimited
+  bool belief_leaf = true;  // use the model's belief-level leaf when it has one
 };
 
-// The statistics of one extracted belief, on the exp(logw - shift) scale.
+// The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
 struct BeliefStats {
   double shift = -std::numeric_limits<double>::infinity();  // M_d, the log-domain max
-  std::vector<double> wsum;  // W(b, a)
+  std::vector<double> wsum;                                 // W(b, a)
   std::vector<double> ssum;  // Σ w · V(h_(d)) over entries with action a
   double wtot = 0.0;         // W(b), including entries that end here
   std::size_t nplus = 0;     // N+
@@ -46,10 +50,10 @@ struct ActionChoice {
   bool unvisited = false;
 };
 
-// Algorithm 3, the modified UCB1 (spec §2.6). `ties` is scratch.
+// LABECOP's Algorithm 3, the modified UCB1 (spec §2.6). `ties` is scratch.
 ActionChoice select_action(const BeliefStats& stats, double c, Rng& rng, std::vector<int>& ties);
 
-// Q̂⁺ maximum of the Bellman-max backup (spec §2.7): folds the new episode's own
+// Q̂⁺ maximum of LABECOP's Bellman-max backup (spec §2.7): folds the new episode's own
 // sample (log-weight `self_logw`, value `self_value`, action `self_action`) into
 // `stats` and returns max over actions with weight of Ssum / Wsum.
 double backed_up_max(const BeliefStats& stats, int self_action, double self_logw,
@@ -78,7 +82,7 @@ class LabecopPlanner final : public Planner {
   // (depth actions.size() + 1), extracted through the trie: (episode, logw)
   // pairs of the entries with positive weight, in episode order.
   std::vector<std::pair<std::uint32_t, double>> extract(std::span<const int> actions,
-                                                         std::span<const double> observations);
+                                                        std::span<const double> observations);
   // A stored episode as (states row-major, actions): for brute-force checks.
   void stored_episode(std::uint32_t episode, std::vector<double>& states,
                       std::vector<int>& actions) const;
@@ -95,7 +99,7 @@ class LabecopPlanner final : public Planner {
     std::vector<double> value;              // frozen V(h_(d))
     std::vector<std::uint32_t> child_slot;  // index of the same episode in child[action]
     std::vector<std::uint32_t> episode;
-    std::vector<std::int32_t> child;        // node index per action, -1 if absent
+    std::vector<std::int32_t> child;  // node index per action, -1 if absent
     // Cached Gaussian observation prediction of each entry's state under the
     // action that produced it (spec §2.11), stored per entry so that
     // extraction reads it sequentially: obs_dim means, obs_dim 1/std, and
@@ -116,12 +120,23 @@ class LabecopPlanner final : public Planner {
   };
   enum class Leaf { terminal, heuristic, end_of_run };
 
-
   void clear();
   std::int32_t new_node(std::uint32_t depth);
   void compute_stats(const Node& node, DepthScratch& at);
+  // The belief at the next depth: the entries of `at` that took `action`,
+  // re-weighted by the observation o, negligible ones dropped, subsampled.
   void extract_into(const Node& from, const DepthScratch& at, const Node& to, int action,
                     std::span<const double> o, DepthScratch& next);
+  void reweight(const Node& to, int action, std::span<const double> o, DepthScratch& next);
+  void drop_negligible(DepthScratch& next) const;  // weight 0, or below the truncation
+  void subsample(DepthScratch& next);              // to options_.max_extracted entries
+  // One episode: descend() selects and steps down to its leaf, filling
+  // depth_ and the episode buffers; back_up() turns the leaf value into the
+  // frozen values V(h_(d)) that insert_episode() stores.
+  Leaf descend(double log_w0);
+  void load_root_stats(BeliefStats& stats) const;
+  StepResult step_episode(int action, double& self_logw);
+  void back_up(int length, double leaf);
   double leaf_value(Leaf leaf, int length);
   void insert_episode(int length, double log_w0);
   std::uint32_t store_state(std::span<const double> s);
@@ -144,7 +159,7 @@ class LabecopPlanner final : public Planner {
   const ParticleBelief* root_ = nullptr;
   std::vector<double> root_log_w0_;  // per root particle
   int steps_left_ = 1;
-  int depth_limit_ = 0;              // min(max_depth, steps_left)
+  int depth_limit_ = 0;  // min(max_depth, steps_left)
 
   std::vector<Node> nodes_;  // nodes_[0] is the root; reused between steps
   std::size_t num_nodes_ = 0;
