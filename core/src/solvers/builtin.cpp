@@ -1,5 +1,6 @@
 // The solvers that ship with core, in the order `labecop-cli list` shows them:
-// labecop, pomcpow, pomcp, abt, despot.
+// labecop (LABECOP), pomcpow, pomcp, abt, despot. Each solver's file defines
+// its <name>_solver_info().
 #include "abt.hpp"
 #include "despot.hpp"
 #include "labecop/planner.hpp"
@@ -11,11 +12,8 @@ namespace labecop {
 
 const std::vector<SolverInfo>& builtin_solvers() {
   static const std::vector<SolverInfo> all = {
-      labecop_solver_info(),
-      pomcpow_solver_info(),
-      pomcp_info(),
-      abt_info(),
-      despot_solver_info(),
+      labecop_solver_info(), pomcpow_solver_info(), pomcp_solver_info(),
+      abt_solver_info(),     despot_solver_info(),
   };
   return all;
 }

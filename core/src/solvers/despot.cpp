@@ -18,7 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, std::uint64_t seed)
     : model_(model),
       options_(options),
-      discretiser_(options.discretiser, model),
+      discretiser_(options.discretisation, model),
       rng_(seed),
       step_rng_(0),
       num_actions_(model.num_actions()),
@@ -412,15 +412,7 @@ double DespotPlanner::root_q_upper(int action) const {
   return q_upper_[static_cast<std::size_t>(v_first_q_[0] + action)];
 }
 
-int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
-  BudgetClock clock(budget);  // covers sampling, the streams and the root bounds too
-  stats_ = PlanStats{};
-  stats_.root_q.assign(static_cast<std::size_t>(num_actions_), kNaN);
-  stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
-  root_trials_.assign(static_cast<std::size_t>(num_actions_), 0);
-  trial_depth_ = 0;
-  if (belief.empty()) throw Error(ErrorCode::invalid, "despot: empty belief");
-
+void DespotPlanner::clear_tree() {
   v_depth_.clear();
   v_parent_q_.clear();
   v_first_q_.clear();
@@ -440,7 +432,9 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   q_utility_upper_.clear();
   p_states_.clear();
   p_scenarios_.clear();
+}
 
+bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
   // K scenarios: systematic resampling of the non-terminal particles, then
   // shuffled (ParticleBelief::Sample in the C++ code), each of weight 1/K.
   root_log_weights_.assign(belief.log_weights().begin(), belief.log_weights().end());
@@ -449,13 +443,7 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     if (model_.is_terminal(belief.state(i))) root_log_weights_[i] = -kInf;
     any = any || root_log_weights_[i] > -kInf;
   }
-  if (!any) {
-    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
-    stats_.fallback_action = true;
-    stats_.terminal_samples = static_cast<std::int64_t>(belief.size());
-    stats_.plan_time_s = clock.elapsed_s();
-    return stats_.action;
-  }
+  if (!any) return false;
   const auto k = static_cast<std::size_t>(options_.num_scenarios);
   systematic_resample(root_log_weights_, k, rng_, sample_index_);
   for (std::size_t i = k; i > 1; --i) std::swap(sample_index_[i - 1], sample_index_[rng_.below(i)]);
@@ -464,10 +452,10 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     p_states_.insert(p_states_.end(), s.begin(), s.end());
     p_scenarios_.push_back(static_cast<std::int32_t>(i));
   }
-  draw_streams(steps_left);  // a fresh K x D table of uniforms every step
-  new_vnode(0, -1, 0, k);
-  init_bounds(0);
+  return true;
+}
 
+std::int64_t DespotPlanner::run_trials(const Budget& budget, const BudgetClock& clock) {
   std::int64_t trials = 0;
   const bool unlimited = budget.episodes <= 0 && budget.time_s <= 0.0;
   do {
@@ -480,7 +468,10 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
             budget.time_s)
       break;
   } while (gap(0) > 1e-6);
+  return trials;
+}
 
+int DespotPlanner::best_root_action() {
   // The best lower bound among the root's actions, unless the default move is better.
   int action = -1;
   double best = -kInf;
@@ -500,12 +491,55 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
     stats_.fallback_action = true;  // no trial expanded the root: the default move decides
   }
   if (v_default_value_[0] > best) action = v_default_action_[0];
-  stats_.action = action;
-  stats_.episodes = trials;
-  stats_.max_depth_reached = trial_depth_ + 1;  // section-0 depth: the root is 1
-  stats_.plan_time_s = clock.elapsed_s();
   return action;
 }
+
+int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
+  BudgetClock clock(budget);  // covers sampling, the streams and the root bounds too
+  stats_ = PlanStats{};
+  stats_.root_q.assign(static_cast<std::size_t>(num_actions_), kNaN);
+  stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
+  root_trials_.assign(static_cast<std::size_t>(num_actions_), 0);
+  trial_depth_ = 0;
+  if (belief.empty()) throw Error(ErrorCode::invalid, "despot: empty belief");
+
+  clear_tree();
+  if (!sample_scenarios(belief)) {
+    stats_.action = static_cast<int>(rng_.below(static_cast<std::uint64_t>(num_actions_)));
+    stats_.fallback_action = true;
+    stats_.terminal_samples = static_cast<std::int64_t>(belief.size());
+    stats_.plan_time_s = clock.elapsed_s();
+    return stats_.action;
+  }
+  draw_streams(steps_left);  // a fresh K x D table of uniforms every step
+  new_vnode(0, -1, 0, static_cast<std::size_t>(options_.num_scenarios));
+  init_bounds(0);
+
+  stats_.episodes = run_trials(budget, clock);
+  stats_.action = best_root_action();
+  stats_.max_depth_reached = trial_depth_ + 1;  // section-0 depth: the root is 1
+  stats_.plan_time_s = clock.elapsed_s();
+  return stats_.action;
+}
+
+namespace {
+
+const ParamBinder<DespotOptions>& despot_params() {
+  static const ParamBinder<DespotOptions> binder =
+      ParamBinder<DespotOptions>()
+          .integer(&DespotOptions::num_scenarios, "num_scenarios",
+                   "K, scenarios sampled from the belief each step", 1)
+          .integer(&DespotOptions::search_depth, "search_depth",
+                   "D, the depth of the tree (the root has depth 0)", 1)
+          .real(&DespotOptions::lambda, "lambda", "regularisation constant (pruning_constant)", 0.0)
+          .real(&DespotOptions::xi, "xi", "target gap fraction in WEU", 0.0, 1.0)
+          .integer(&DespotOptions::max_policy_sim_len, "max_policy_sim_len",
+                   "steps of the default policy before its particle bound", 0)
+          .group(&DespotOptions::discretisation, discretisation_params());
+  return binder;
+}
+
+}  // namespace
 
 SolverInfo despot_solver_info() {
   SolverInfo info;
@@ -513,24 +547,10 @@ SolverInfo despot_solver_info() {
   info.doc =
       "AR-DESPOT as in the C++ code (Ye et al. 2017): K scenarios, weighted discounted bounds, "
       "lambda regularisation, WEU trials; observations branch by the discretiser";
-  info.params = {
-      int_param("num_scenarios", 500, "K, scenarios sampled from the belief each step", 1),
-      int_param("search_depth", 90, "D, the depth of the tree (the root has depth 0)", 1),
-      real_param("lambda", 0.01, "regularisation constant (pruning_constant)", 0.0),
-      real_param("xi", 0.95, "target gap fraction in WEU", 0.0, 1.0),
-      int_param("max_policy_sim_len", 90, "steps of the default policy before its particle bound",
-                0),
-  };
-  add_discretisation_params(info.params);
+  info.params = despot_params().table();
   info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    DespotOptions o;
-    o.num_scenarios = static_cast<int>(p.integer("num_scenarios"));
-    o.search_depth = static_cast<int>(p.integer("search_depth"));
-    o.lambda = p.real("lambda");
-    o.xi = p.real("xi");
-    o.max_policy_sim_len = static_cast<int>(p.integer("max_policy_sim_len"));
-    o.discretiser = discretiser_config(p);
-    return std::unique_ptr<Planner>(std::make_unique<DespotPlanner>(model, o, seed));
+    return std::unique_ptr<Planner>(
+        std::make_unique<DespotPlanner>(model, despot_params().options(p), seed));
   };
   return info;
 }
