@@ -1,52 +1,23 @@
 // Passage (scenarios.md §3): a holonomic robot on a lattice walks through a band
 // of three obstacles whose positions are hidden; SCAN measures noisy ranges.
+//
+// The model; its parts are config.hpp (the parameters), lattice.hpp (cells,
+// moves and their collision tests), lane_values.hpp (the lane policy's values)
+// and belief_leaf.hpp (the belief-level leaf).
 #pragma once
 
-#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "labecop/registry.hpp"
+#include "passage/belief_leaf.hpp"
+#include "passage/config.hpp"
+#include "passage/lane_values.hpp"
+#include "passage/lattice.hpp"
 
 namespace labecop {
-
-// Leaf estimates of §3.5. `lane` and `lane_path_belief` read only the robot
-// position (the latter adds the episode's own history at belief level);
-// `fo_value` reads the hidden obstacles and is kept as a documented variant.
-// `lane_rollout` is a rollout of that same blind lane policy: it reads the
-// obstacles only through the simulation, as any rollout does, so unlike
-// `lane` it knows that a state past a move has survived it.
-enum class PassageLeaf { lane, fo_value, lane_path_belief, lane_rollout };
-
-struct PassageConfig {
-  // Free area F = [0, area_width] x [0, area_height]; outside is the border.
-  double area_width = 8.0;
-  double area_height = 6.0;
-  double goal_y = 5.0;  // goal when the robot centre has y >= goal_y
-  double robot_half_width = 0.2;
-  double start_x = 4.0;
-  double start_y = 0.5;
-  double step_length = 1.0;
-  double obstacle_half_width = 0.5;
-  // Obstacle i's centre is uniform over [x_min[i], x_max[i]] x [y_min[i], y_max[i]].
-  std::vector<double> obstacle_x_min{1.25, 3.00, 4.75};
-  std::vector<double> obstacle_x_max{3.25, 5.00, 6.75};
-  std::vector<double> obstacle_y_min{2.5, 2.5, 2.5};
-  std::vector<double> obstacle_y_max{3.5, 3.5, 3.5};
-  // SCAN noise std as a function of the range d: sigma0 + sigma2 * d^2.
-  double noise_sigma0 = 0.02;
-  double noise_sigma2 = 0.04;
-  double collision_reward = -1000.0;
-  double goal_reward = 1000.0;
-  double step_reward = -1.0;   // FORWARD / LEFT / RIGHT (/ BACKWARD)
-  double scan_reward = -51.0;  // the -50 sensor cost plus the -1 step cost
-  double discount = 0.95;
-  int max_steps = 50;
-  PassageLeaf leaf = PassageLeaf::lane;
-  bool backward_action = false;  // a 5th action BACKWARD (0, -1), off as in §6 2.1
-};
 
 class Passage final : public Model {
  public:
@@ -111,9 +82,15 @@ class Passage final : public Model {
   // Swept-box test of §3.3 for a translation (x, y) -> (x_next, y_next):
   // leaving F, or overlapping an obstacle's open interior, is a collision.
   // `obstacles` holds (X_i, Y_i) pairs.
-  bool move_hits_border(double x, double y, double x_next, double y_next) const;
+  bool move_hits_border(double x, double y, double x_next, double y_next) const {
+    return passage::move_hits_border(config_, x, y, x_next, y_next);
+  }
   bool move_hits_obstacle(double x, double y, double x_next, double y_next,
-                          std::span<const double> obstacles) const;
+                          std::span<const double> obstacles) const {
+    return passage::box_hits_obstacles(
+        passage::swept_box(config_.robot_half_width, x, y, x_next, y_next),
+        config_.obstacle_half_width, obstacles, num_obstacles_);
+  }
   bool move_collides(double x, double y, double x_next, double y_next,
                      std::span<const double> obstacles) const {
     return move_hits_border(x, y, x_next, y_next) ||
@@ -123,105 +100,57 @@ class Passage final : public Model {
   double scan_log_likelihood(double x, double y, std::span<const double> obstacles,
                              std::span<const double> o) const;
 
-  // ---- lattice of robot positions -----------------------------------------
-  // The robot centre stays on start + step * (i, j). Cells are the lattice
-  // points reachable from the start without touching the border that are not
-  // goal points; lanes are the lattice columns.
-  int num_cells() const { return static_cast<int>(cells_.size()); }
-  int num_lanes() const { return static_cast<int>(lane_columns_.size()); }
-  int num_moves() const { return config_.backward_action ? 4 : 3; }  // move slots
-  double cell_x(int cell) const;
-  double cell_y(int cell) const;
-  double lane_x(int lane) const;
-  int cell_of(double x, double y) const;               // -1 when (x, y) is not a cell
+  // ---- lattice of robot positions (lattice.hpp) ---------------------------
+  const passage::Lattice& lattice() const { return lattice_; }
+  int num_cells() const { return lattice_.num_cells(); }
+  int num_lanes() const { return lattice_.num_lanes(); }
+  int num_moves() const { return lattice_.num_moves(); }  // move slots
+  double cell_x(int cell) const { return lattice_.cell_x(cell); }
+  double cell_y(int cell) const { return lattice_.cell_y(cell); }
+  double lane_x(int lane) const { return lattice_.lane_x(lane); }
+  int cell_of(double x, double y) const { return lattice_.cell_of(x, y); }  // -1: not a cell
   int cell_of_state(std::span<const double> s) const;  // throws when not a cell
   // The cell a move slot leads to, or kMoveToGoal / kMoveToBorder.
-  static constexpr int kMoveToGoal = -1, kMoveToBorder = -2;
-  int move_target(int cell, int slot) const {
-    return move_target_[static_cast<std::size_t>(cell * num_moves() + slot)];
+  static constexpr int kMoveToGoal = passage::Lattice::kMoveToGoal;
+  static constexpr int kMoveToBorder = passage::Lattice::kMoveToBorder;
+  int move_target(int cell, int slot) const { return lattice_.move_target(cell, slot); }
+  static int slot_of_action(int action) {
+    return action == kBackward ? passage::kSlotBackward : action;
   }
-  static int slot_of_action(int action) { return action == kBackward ? 3 : action; }
+  // Whether the move id cell * num_moves() + slot collides for these obstacles.
+  bool move_id_collides(int move_id, std::span<const double> obstacles) const {
+    return lattice_.move_id_collides(move_id, obstacles);
+  }
 
-  // ---- leaf values (§3.5) -------------------------------------------------
-  // The return of a path of `moves` moves ending at the goal or in a collision.
-  double path_return(int moves, bool goal) const;
+  // ---- leaf values (§3.5, lane_values.hpp) --------------------------------
+  double path_return(int moves, bool goal) const {
+    return passage::path_return(config_, moves, goal);
+  }
   // The open-loop lane policy from `cell` to lane `lane` (sideways, then
   // FORWARD), exactly averaged over the obstacle prior.
-  double lane_value(int cell, int lane) const {
-    return lane_value_[static_cast<std::size_t>(cell * num_lanes() + lane)];
-  }
-  int best_lane(int cell) const { return best_lane_[static_cast<std::size_t>(cell)]; }
+  double lane_value(int cell, int lane) const { return lane_values_.value(cell, lane); }
+  int best_lane(int cell) const { return lane_values_.best_lane(cell); }
   double lane_success_probability(int cell, int lane) const {
-    return lane_success_[static_cast<std::size_t>(cell * num_lanes() + lane)];
+    return lane_values_.success_probability(cell, lane);
   }
+  // The moves of that lane policy, as move ids.
+  std::span<const int> lane_path(int cell, int lane) const { return lane_values_.path(cell, lane); }
   // V_lane(s): the best lane value of the robot's cell; 0 when terminal.
   double prior_lane_value(std::span<const double> s) const;
   // V_FO(s): the fully observed optimal return for s's own obstacles (BFS).
   double fully_observed_value(std::span<const double> s) const;
 
-  // The moves of the lane policy from `cell` to `lane`, as move ids
-  // cell * num_moves() + slot. The last move reaches the goal unless it hits
-  // the border (then it collides whatever the obstacles).
-  std::span<const int> lane_path(int cell, int lane) const;
-  // Move ids of every (cell, slot) whose move collides for these obstacles.
-  bool move_id_collides(int move_id, std::span<const double> obstacles) const;
-
  private:
-  struct Box {  // an axis-aligned box by centre and half-widths
-    double cx, cy, hx, hy;
-  };
-  Box swept_box(double x, double y, double x_next, double y_next) const;
-  void build_lattice();
-  void build_lane_values();
-  int lattice_index(double x, double y) const;
+  std::span<const double> obstacles_of(std::span<const double> s) const {
+    return s.subspan(2, static_cast<std::size_t>(2 * num_obstacles_));
+  }
 
   PassageConfig config_;
   int num_obstacles_ = 0;
-  std::vector<int> cell_i_, cell_j_;
-  std::vector<int> cells_;  // cell -> lattice grid index
-  int grid_i_min_ = 0, grid_j_min_ = 0, grid_width_ = 0, grid_height_ = 0;
-  std::vector<int> grid_cell_;    // lattice grid index -> cell or -1
-  std::vector<int> move_target_;  // cell * num_moves + slot -> target
-  std::vector<Box> move_box_;     // the swept box of each move id
-  std::vector<int> lane_columns_;
-  std::vector<double> lane_value_, lane_success_, best_lane_value_;
-  std::vector<int> best_lane_;  // the first lane of the best value, per cell
-  std::vector<int> lane_path_offset_, lane_path_moves_;
+  passage::Lattice lattice_;
+  passage::LaneValues lane_values_;
   // Scratch of fully_observed_value (one thread uses a model at a time).
   mutable std::vector<int> bfs_distance_, bfs_queue_;
-};
-
-// §3.5 "lane_path_belief": the best lane value over the root particles, each
-// re-weighted by the likelihood of the episode's own SCAN readings and by
-// having survived the episode's moves.
-class PassagePathBeliefLeaf final : public BeliefLeaf {
- public:
-  explicit PassagePathBeliefLeaf(const Passage& model);
-  void prepare(const ParticleBelief& root) override;
-  double value(std::span<const double> s_last, std::span<const int> actions,
-               std::span<const double> observations, int depth) override;
-
-  std::size_t distinct_particles() const { return base_log_weight_.size(); }
-
- private:
-  void fill_outcomes(int cell);
-  bool collides(std::size_t particle, int move_id) const {
-    const auto word = particle * words_ + static_cast<std::size_t>(move_id) / 64;
-    return (collision_bits_[word] >> (static_cast<unsigned>(move_id) % 64)) & 1u;
-  }
-
-  const Passage& model_;
-  int root_cell_ = -1;
-  std::size_t words_ = 0;
-  std::vector<double> obstacles_;        // distinct root obstacle configurations
-  std::vector<double> base_log_weight_;  // their summed root weights
-  std::vector<std::uint64_t> collision_bits_;
-  std::vector<double> return_of_code_;  // code 2 * moves + goal -> return
-  std::vector<std::uint16_t> outcome_;  // [cell][particle][lane] -> code
-  std::vector<char> cell_ready_;
-  // Scratch.
-  std::vector<double> log_weight_, lane_sum_;
-  std::vector<std::size_t> order_;
 };
 
 ScenarioInfo passage_info();
