@@ -302,38 +302,43 @@ std::array<double, N> fixed_list(const Params& p, const std::string& name) {
 }  // namespace
 
 ScenarioInfo factory_4dof_info() {
+  const Factory4DofConfig d;
+  auto list = [](const auto& values) { return std::vector<double>(values.begin(), values.end()); };
   ScenarioInfo info;
   info.name = "factory_4dof";
   info.doc =
       "4DOF-Factory: a torque-controlled 4-joint arm (ODE, FCL) reaching a goal "
       "between factory obstacles; 16 bang-bang actions, 7-D observation";
   info.params = {
-      bool_param("gravity", true, "gravity 9.8 m/s^2 along -z (OPPT's files leave it on)"),
+      bool_param("gravity", d.arm.gravity, "gravity 9.8 m/s^2 along -z (OPPT's files leave it on)"),
       choice_param("layout", "factory1", {"factory1", "floor_only", "empty"},
                    "obstacles: the 4DOFFactory1 boxes and floor, the floor alone, or none"),
-      real_param("control_noise", 0.02, "std of the action error in normalised torque units", 0.0,
-                 1.0),
-      real_param("observation_noise", 0.02,
+      real_param("control_noise", d.control_noise,
+                 "std of the action error in normalised torque units", 0.0, 1.0),
+      real_param("observation_noise", d.observation_noise,
                  "std of the observation error in normalised units (each component over its range)",
                  1e-9, 10.0),
-      real_param("position_bound", 5.0, "observed positions are normalised over [-b, b] metres",
-                 1e-9),
-      choice_param("end_effector", "tip", {"tip", "link4_origin"},
+      real_param("position_bound", d.position_bound,
+                 "observed positions are normalised over [-b, b] metres", 1e-9),
+      choice_param("end_effector", d.observe_link4_origin ? "link4_origin" : "tip",
+                   {"tip", "link4_origin"},
                    "observed point: link4's (1, 0, 0) tip, or link4's frame origin (the goal "
                    "always uses the tip)"),
-      real_list_param("goal_centre", {0.0, 4.0, 0.0}, "centre of the goal sphere [m]"),
-      real_param("goal_radius", 0.3, "radius of the goal sphere [m]", 0.0),
-      real_list_param("goal_configuration", {1.57, 0.0, 0.0, 0.0},
+      real_list_param("goal_centre", list(d.goal_centre), "centre of the goal sphere [m]"),
+      real_param("goal_radius", d.goal_radius, "radius of the goal sphere [m]", 0.0),
+      real_list_param("goal_configuration", list(d.goal_configuration),
                       "joint angles the distance heuristic measures to [rad]"),
-      real_param("joint_damping", 1.0, "viscous joint damping [N m s/rad]", 0.0),
-      real_param("joint_friction", 0.2, "joint friction, the ODE motor's fmax [N m]", 0.0),
-      bool_param("velocity_clamp", true, "snap q2..q4 rates to the soft limit after each substep"),
-      real_param("goal_reward", 1000.0, "reward on reaching the goal"),
-      real_param("collision_reward", -500.0, "reward on a collision"),
-      real_param("invalid_reward", -500.0, "reward on leaving the state limits"),
-      real_param("step_reward", -1.0, "reward of every other step"),
-      real_param("discount", 0.98, "discount factor", 0.0, 1.0),
-      int_param("max_steps", 50, "steps per run", 1),
+      real_param("joint_damping", d.arm.damping, "viscous joint damping [N m s/rad]", 0.0),
+      real_param("joint_friction", d.arm.friction, "joint friction, the ODE motor's fmax [N m]",
+                 0.0),
+      bool_param("velocity_clamp", d.velocity_clamp,
+                 "snap q2..q4 rates to the soft limit after each substep"),
+      real_param("goal_reward", d.goal_reward, "reward on reaching the goal"),
+      real_param("collision_reward", d.collision_reward, "reward on a collision"),
+      real_param("invalid_reward", d.invalid_reward, "reward on leaving the state limits"),
+      real_param("step_reward", d.step_reward, "reward of every other step"),
+      real_param("discount", d.discount, "discount factor", 0.0, 1.0),
+      int_param("max_steps", d.max_steps, "steps per run", 1),
       choice_param("leaf", "distance", {"distance", "path_distance", "rollout"},
                    "leaf estimate: V_h from the joint distance to q* (spec 4.5), V_h from the "
                    "moves along a collision-free joint-space grid path to the goal, or random "
