@@ -1,5 +1,5 @@
-// The 4-DOF arm's geometry (scenarios.md §4.1): joint and velocity limits,
-// link dimensions, forward kinematics, and OPPT's velocity snap.
+// The 4-DOF arm's geometry: joint and velocity limits, link dimensions,
+// forward kinematics, and OPPT's velocity snap.
 //
 // The arm follows OPPT's 4DOFManipulator.sdf; docs/factory_4dof.md lists
 // where the implementation had to choose.

@@ -1,4 +1,4 @@
-// The arm's dynamics as an ODE world (scenarios.md §4.3): four bodies joined
+// The arm's dynamics as an ODE world (docs/factory_4dof.md): four bodies joined
 // by four hinges, with Gazebo's joint friction, damping left to the caller,
 // and ODE stops at the soft joint limits.
 #pragma once

@@ -1,4 +1,4 @@
-// Passage's belief-level leaf, `lane_path_belief` (scenarios.md §3.5).
+// Passage's belief-level leaf, `lane_path_belief` (docs/passage.md).
 #pragma once
 
 #include <cstdint>

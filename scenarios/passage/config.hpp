@@ -1,4 +1,5 @@
-// Passage's configuration: the problem of scenarios.md §3 and the leaf choice.
+// Passage's configuration: the problem's geometry, noise and rewards, and the
+// leaf choice; validated() rejects those that define no problem.
 #pragma once
 
 #include <string>

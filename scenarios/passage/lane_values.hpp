@@ -1,5 +1,5 @@
 // The lane values behind Passage's `lane` leaf and DESPOT's lower bound
-// (scenarios.md §3.5): for every cell and lane, the open-loop lane policy
+// (docs/passage.md): for every cell and lane, the open-loop lane policy
 // (sideways to the lane, then FORWARD), its moves and its return exactly
 // averaged over the obstacle prior.
 #pragma once

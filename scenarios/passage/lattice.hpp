@@ -1,4 +1,4 @@
-// Passage's lattice of robot positions (scenarios.md §3.3): the cells the robot
+// Passage's lattice of robot positions: the cells the robot
 // can stand on, the moves between them with their swept boxes, the lanes
 // (lattice columns), and the collision tests of a move.
 #pragma once

@@ -122,7 +122,7 @@ class Passage final : public Model {
     return lattice_.move_id_collides(move_id, obstacles);
   }
 
-  // ---- leaf values (§3.5, lane_values.hpp) --------------------------------
+  // ---- leaf values (lane_values.hpp) ------------------------------------
   double path_return(int moves, bool goal) const {
     return passage::path_return(config_, moves, goal);
   }
