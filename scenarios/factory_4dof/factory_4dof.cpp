@@ -6,10 +6,9 @@
 
 #include "factory_4dof/vector_math.hpp"
 #include "labecop/error.hpp"
+#include "labecop/params.hpp"
 
 namespace labecop {
-
-// --------------------------------------------------------------- Factory4Dof
 
 using namespace factory4dof;
 
@@ -30,28 +29,47 @@ class Stopwatch {
   bool on_;
   std::chrono::steady_clock::time_point start_;
 };
-}  // namespace
 
-namespace {
+template <std::size_t N>
+std::array<double, N> fixed(const std::vector<double>& values) {
+  std::array<double, N> out{};
+  std::copy_n(values.begin(), N, out.begin());
+  return out;
+}
+
 std::shared_ptr<const CostToGo> build_cost_to_go(const Factory4DofConfig& config) {
   const CollisionChecker checker(config.obstacles);
-  return std::make_shared<const CostToGo>(checker, config.goal_centre, config.goal_radius,
-                                          config.goal_configuration, config.heuristic_rate);
+  return std::make_shared<const CostToGo>(checker, fixed<3>(config.goal_centre), config.goal_radius,
+                                          fixed<kJoints>(config.goal_configuration),
+                                          config.heuristic_rate);
+}
+
+void check_length(const std::vector<double>& values, std::size_t n, const std::string& name) {
+  if (values.size() != n)
+    throw Error(ErrorCode::config, "factory_4dof: '" + name + "' needs " + std::to_string(n) +
+                                       " numbers, got " + std::to_string(values.size()));
 }
 }  // namespace
 
-Factory4Dof::Factory4Dof(const Factory4DofConfig& config)
-    : config_(config),
-      world_(std::make_unique<ArmWorld>(config.arm)),
-      collision_(std::make_unique<CollisionChecker>(config.obstacles)) {
-  if (config_.leaf == Factory4DofLeaf::path_distance && !config_.cost_to_go)
-    config_.cost_to_go = build_cost_to_go(config_);
+const Factory4DofConfig& validated(const Factory4DofConfig& config) {
+  check_length(config.goal_centre, 3, "goal_centre");
+  check_length(config.goal_configuration, kJoints, "goal_configuration");
   if (!(config.observation_noise > 0.0))
     throw Error(ErrorCode::config, "factory_4dof: observation_noise must be positive");
   if (!(config.position_bound > 0.0))
     throw Error(ErrorCode::config, "factory_4dof: position_bound must be positive");
   if (config.control_noise < 0.0)
     throw Error(ErrorCode::config, "factory_4dof: control_noise must not be negative");
+  return config;
+}
+
+Factory4Dof::Factory4Dof(const Factory4DofConfig& config)
+    : config_(validated(config)),
+      goal_centre_(fixed<3>(config.goal_centre)),
+      world_(std::make_unique<ArmWorld>(config.arm)),
+      collision_(std::make_unique<CollisionChecker>(config.obstacles)) {
+  if (config_.leaf == Factory4DofLeaf::path_distance && !config_.cost_to_go)
+    config_.cost_to_go = build_cost_to_go(config_);
   // OPPT adds the noise after mapping each component to [0, 1] over its range.
   log_normaliser_ = -0.5 * kObsDim * kLog2Pi;
   for (std::size_t i = 0; i < kObsDim; ++i) {
@@ -155,7 +173,7 @@ bool Factory4Dof::is_valid(std::span<const double> s) const {
 }
 
 bool Factory4Dof::in_goal(std::span<const double> s) const {
-  return distance_squared(tip_position(s.first(kJoints)), config_.goal_centre) <
+  return distance_squared(tip_position(s.first(kJoints)), goal_centre_) <
          config_.goal_radius * config_.goal_radius;
 }
 
@@ -288,90 +306,78 @@ class Factory4DofFactory final : public ModelFactory {
   Factory4DofConfig config_;
 };
 
-template <std::size_t N>
-std::array<double, N> fixed_list(const Params& p, const std::string& name) {
-  const std::vector<double> v = p.real_list(name);
-  if (v.size() != N)
-    throw Error(ErrorCode::config, "factory_4dof: '" + name + "' needs " + std::to_string(N) +
-                                       " numbers, got " + std::to_string(v.size()));
-  std::array<double, N> out{};
-  std::copy(v.begin(), v.end(), out.begin());
-  return out;
+// The arm's parameters come in two binders so that `list` keeps showing them
+// where they always stood: gravity first, the joint parameters mid-table.
+const ParamBinder<ArmConfig>& arm_gravity_params() {
+  static const ParamBinder<ArmConfig> binder = ParamBinder<ArmConfig>().boolean(
+      &ArmConfig::gravity, "gravity", "gravity 9.8 m/s^2 along -z (OPPT's files leave it on)");
+  return binder;
+}
+
+const ParamBinder<ArmConfig>& arm_joint_params() {
+  static const ParamBinder<ArmConfig> binder =
+      ParamBinder<ArmConfig>()
+          .real(&ArmConfig::damping, "joint_damping", "viscous joint damping [N m s/rad]", 0.0)
+          .real(&ArmConfig::friction, "joint_friction",
+                "joint friction, the ODE motor's fmax [N m]", 0.0);
+  return binder;
+}
+
+const ParamBinder<Factory4DofConfig>& factory_4dof_params() {
+  using C = Factory4DofConfig;
+  static const ParamBinder<C> binder =
+      ParamBinder<C>()
+          .group(&C::arm, arm_gravity_params())
+          .choice(&C::obstacles, "layout",
+                  {{"factory1", factory1_obstacles()},
+                   {"floor_only", {factory1_obstacles().back()}},
+                   {"empty", {}}},
+                  "obstacles: the 4DOFFactory1 boxes and floor, the floor alone, or none")
+          .real(&C::control_noise, "control_noise",
+                "std of the action error in normalised torque units", 0.0, 1.0)
+          .real(&C::observation_noise, "observation_noise",
+                "std of the observation error in normalised units (each component over its range)",
+                1e-9, 10.0)
+          .real(&C::position_bound, "position_bound",
+                "observed positions are normalised over [-b, b] metres", 1e-9)
+          .choice(&C::observe_link4_origin, "end_effector",
+                  {{"tip", false}, {"link4_origin", true}},
+                  "observed point: link4's (1, 0, 0) tip, or link4's frame origin (the goal "
+                  "always uses the tip)")
+          .real_list(&C::goal_centre, "goal_centre", "centre of the goal sphere [m]")
+          .real(&C::goal_radius, "goal_radius", "radius of the goal sphere [m]", 0.0)
+          .real_list(&C::goal_configuration, "goal_configuration",
+                     "joint angles the distance heuristic measures to [rad]")
+          .group(&C::arm, arm_joint_params())
+          .boolean(&C::velocity_clamp, "velocity_clamp",
+                   "snap q2..q4 rates to the soft limit after each substep")
+          .real(&C::goal_reward, "goal_reward", "reward on reaching the goal")
+          .real(&C::collision_reward, "collision_reward", "reward on a collision")
+          .real(&C::invalid_reward, "invalid_reward", "reward on leaving the state limits")
+          .real(&C::step_reward, "step_reward", "reward of every other step")
+          .real(&C::discount, "discount", "discount factor", 0.0, 1.0)
+          .integer(&C::max_steps, "max_steps", "steps per run", 1)
+          .choice(&C::leaf, "leaf",
+                  {{"distance", Factory4DofLeaf::distance},
+                   {"path_distance", Factory4DofLeaf::path_distance},
+                   {"rollout", Factory4DofLeaf::rollout}},
+                  "leaf estimate: V_h from the joint distance to q* (spec 4.5), V_h from the "
+                  "moves along a collision-free joint-space grid path to the goal, or random "
+                  "rollouts");
+  return binder;
 }
 
 }  // namespace
 
 ScenarioInfo factory_4dof_info() {
-  const Factory4DofConfig d;
-  auto list = [](const auto& values) { return std::vector<double>(values.begin(), values.end()); };
   ScenarioInfo info;
   info.name = "factory_4dof";
   info.doc =
       "4DOF-Factory: a torque-controlled 4-joint arm (ODE, FCL) reaching a goal "
       "between factory obstacles; 16 bang-bang actions, 7-D observation";
-  info.params = {
-      bool_param("gravity", d.arm.gravity, "gravity 9.8 m/s^2 along -z (OPPT's files leave it on)"),
-      choice_param("layout", "factory1", {"factory1", "floor_only", "empty"},
-                   "obstacles: the 4DOFFactory1 boxes and floor, the floor alone, or none"),
-      real_param("control_noise", d.control_noise,
-                 "std of the action error in normalised torque units", 0.0, 1.0),
-      real_param("observation_noise", d.observation_noise,
-                 "std of the observation error in normalised units (each component over its range)",
-                 1e-9, 10.0),
-      real_param("position_bound", d.position_bound,
-                 "observed positions are normalised over [-b, b] metres", 1e-9),
-      choice_param("end_effector", d.observe_link4_origin ? "link4_origin" : "tip",
-                   {"tip", "link4_origin"},
-                   "observed point: link4's (1, 0, 0) tip, or link4's frame origin (the goal "
-                   "always uses the tip)"),
-      real_list_param("goal_centre", list(d.goal_centre), "centre of the goal sphere [m]"),
-      real_param("goal_radius", d.goal_radius, "radius of the goal sphere [m]", 0.0),
-      real_list_param("goal_configuration", list(d.goal_configuration),
-                      "joint angles the distance heuristic measures to [rad]"),
-      real_param("joint_damping", d.arm.damping, "viscous joint damping [N m s/rad]", 0.0),
-      real_param("joint_friction", d.arm.friction, "joint friction, the ODE motor's fmax [N m]",
-                 0.0),
-      bool_param("velocity_clamp", d.velocity_clamp,
-                 "snap q2..q4 rates to the soft limit after each substep"),
-      real_param("goal_reward", d.goal_reward, "reward on reaching the goal"),
-      real_param("collision_reward", d.collision_reward, "reward on a collision"),
-      real_param("invalid_reward", d.invalid_reward, "reward on leaving the state limits"),
-      real_param("step_reward", d.step_reward, "reward of every other step"),
-      real_param("discount", d.discount, "discount factor", 0.0, 1.0),
-      int_param("max_steps", d.max_steps, "steps per run", 1),
-      choice_param("leaf", "distance", {"distance", "path_distance", "rollout"},
-                   "leaf estimate: V_h from the joint distance to q* (spec 4.5), V_h from the "
-                   "moves along a collision-free joint-space grid path to the goal, or random "
-                   "rollouts"),
-  };
+  info.params = factory_4dof_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    Factory4DofConfig c;
-    c.arm.gravity = p.boolean("gravity");
-    c.arm.damping = p.real("joint_damping");
-    c.arm.friction = p.real("joint_friction");
-    const std::string& layout = p.string("layout");
-    if (layout == "floor_only")
-      c.obstacles = {factory1_obstacles().back()};
-    else if (layout == "empty")
-      c.obstacles.clear();
-    c.control_noise = p.real("control_noise");
-    c.observation_noise = p.real("observation_noise");
-    c.position_bound = p.real("position_bound");
-    c.observe_link4_origin = p.string("end_effector") == "link4_origin";
-    c.goal_centre = fixed_list<3>(p, "goal_centre");
-    c.goal_radius = p.real("goal_radius");
-    c.goal_configuration = fixed_list<4>(p, "goal_configuration");
-    c.velocity_clamp = p.boolean("velocity_clamp");
-    c.goal_reward = p.real("goal_reward");
-    c.collision_reward = p.real("collision_reward");
-    c.invalid_reward = p.real("invalid_reward");
-    c.step_reward = p.real("step_reward");
-    c.discount = p.real("discount");
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    const std::string& leaf = p.string("leaf");
-    c.leaf = leaf == "rollout"         ? Factory4DofLeaf::rollout
-             : leaf == "path_distance" ? Factory4DofLeaf::path_distance
-                                       : Factory4DofLeaf::distance;
+    Factory4DofConfig c = validated(factory_4dof_params().options(p));
     // One table for all the factory's instances (read-only, so thread-safe).
     if (c.leaf == Factory4DofLeaf::path_distance) c.cost_to_go = build_cost_to_go(c);
     return std::make_shared<Factory4DofFactory>(std::move(c));

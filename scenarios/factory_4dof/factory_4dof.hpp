@@ -32,9 +32,9 @@ struct Factory4DofConfig {
   double observation_noise = 0.02;    // std of the normalised observation error
   double position_bound = 5.0;        // observed positions are normalised over [-b, b]
   bool observe_link4_origin = false;  // OPPT's link pose point instead of the tip
-  std::array<double, 3> goal_centre = {0.0, 4.0, 0.0};
+  std::vector<double> goal_centre = {0.0, 4.0, 0.0};  // 3 numbers
   double goal_radius = 0.3;
-  std::array<double, 4> goal_configuration = {1.57, 0.0, 0.0, 0.0};  // for V_h
+  std::vector<double> goal_configuration = {1.57, 0.0, 0.0, 0.0};  // 4 numbers, for V_h
   double heuristic_rate = 0.14;  // rad per step of the distance heuristic
   bool velocity_clamp = true;    // OPPT's snapVelocities_
   double goal_reward = 1000.0;
@@ -124,6 +124,7 @@ class Factory4Dof final : public Model {
 
  private:
   Factory4DofConfig config_;
+  std::array<double, 3> goal_centre_{};
   std::unique_ptr<factory4dof::ArmWorld> world_;  // stepped inside const step()
   std::unique_ptr<factory4dof::CollisionChecker> collision_;
   std::array<double, factory4dof::kObsDim> obs_std_{};
@@ -131,6 +132,10 @@ class Factory4Dof final : public Model {
   double log_normaliser_ = 0.0;  // -Σ log σ_i - (7/2) log 2π
   mutable Factory4DofProfile* profile_ = nullptr;
 };
+
+// Throws ErrorCode::config when the configuration defines no problem; returns
+// it unchanged otherwise.
+const Factory4DofConfig& validated(const Factory4DofConfig& config);
 
 ScenarioInfo factory_4dof_info();
 

@@ -14,6 +14,7 @@ namespace labecop::factory4dof {
 struct Box {
   std::array<double, 3> centre;
   std::array<double, 3> size;
+  friend bool operator==(const Box&, const Box&) = default;
 };
 
 // box1..box5 and the floor of 4DOFFactory1.sdf (the floor's collision box).

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "labecop/error.hpp"
+#include "labecop/params.hpp"
 
 namespace labecop {
 
@@ -263,79 +264,62 @@ class PassageFactory final : public ModelFactory {
   PassageConfig config_;
 };
 
+const ParamBinder<PassageConfig>& passage_params() {
+  using C = PassageConfig;
+  static const ParamBinder<C> binder =
+      ParamBinder<C>()
+          .real(&C::area_width, "area_width", "free area F = [0, area_width] x [0, area_height]",
+                1e-9)
+          .real(&C::area_height, "area_height", "height of the free area", 1e-9)
+          .real(&C::goal_y, "goal_y", "the goal is reached when the robot centre has y >= goal_y")
+          .real(&C::robot_half_width, "robot_half_width", "half side of the square robot", 0.0)
+          .real(&C::start_x, "start_x", "start position x (known)")
+          .real(&C::start_y, "start_y", "start position y (known)")
+          .real(&C::step_length, "step_length", "length of a FORWARD/LEFT/RIGHT move", 1e-9)
+          .real(&C::obstacle_half_width, "obstacle_half_width", "half side of a square obstacle",
+                0.0)
+          .real_list(&C::obstacle_x_min, "obstacle_x_min",
+                     "per obstacle: lowest centre x (the prior is uniform)")
+          .real_list(&C::obstacle_x_max, "obstacle_x_max", "per obstacle: highest centre x")
+          .real_list(&C::obstacle_y_min, "obstacle_y_min", "per obstacle: lowest centre y")
+          .real_list(&C::obstacle_y_max, "obstacle_y_max", "per obstacle: highest centre y")
+          .real(&C::noise_sigma0, "noise_sigma0",
+                "SCAN noise std at range d is noise_sigma0 + noise_sigma2 * d^2", 1e-12)
+          .real(&C::noise_sigma2, "noise_sigma2", "quadratic coefficient of the SCAN noise std",
+                0.0)
+          .real(&C::collision_reward, "collision_reward", "reward of a collision (terminal)")
+          .real(&C::goal_reward, "goal_reward", "reward of reaching the goal (terminal)")
+          .real(&C::step_reward, "step_reward", "reward of any other move")
+          .real(&C::scan_reward, "scan_reward", "reward of SCAN (sensor cost plus step cost)")
+          .real(&C::discount, "discount", "discount factor", 1e-9, 1.0)
+          .integer(&C::max_steps, "max_steps", "steps per run", 1)
+          .choice(&C::leaf, "leaf",
+                  {{"lane", PassageLeaf::lane},
+                   {"fo_value", PassageLeaf::fo_value},
+                   {"lane_path_belief", PassageLeaf::lane_path_belief},
+                   {"lane_rollout", PassageLeaf::lane_rollout}},
+                  "leaf estimate: the open-loop lane value under the prior (reads only the "
+                  "robot position); fo_value: the fully observed value (reads the hidden "
+                  "obstacles); lane_path_belief: the lane value over the root particles "
+                  "re-weighted by the episode's own history (belief-level leaf; the per-state "
+                  "heuristic stays the lane value); lane_rollout: a rollout of the lane policy "
+                  "the prior picks for the robot's cell, on the state's own obstacles")
+          .boolean(&C::backward_action, "backward_action",
+                   "add a 5th action BACKWARD (0, -1); the paper lists 4");
+  return binder;
+}
+
 }  // namespace
 
 ScenarioInfo passage_info() {
-  const PassageConfig d;
   ScenarioInfo info;
   info.name = "passage";
   info.doc =
       "Hoerger & Kurniawati's Passage (scenarios.md §3): a robot passes three obstacles with "
       "uncertain positions; FORWARD/LEFT/RIGHT/SCAN, SCAN returns noisy ranges";
-  info.params = {
-      real_param("area_width", d.area_width, "free area F = [0, area_width] x [0, area_height]",
-                 1e-9),
-      real_param("area_height", d.area_height, "height of the free area", 1e-9),
-      real_param("goal_y", d.goal_y, "the goal is reached when the robot centre has y >= goal_y"),
-      real_param("robot_half_width", d.robot_half_width, "half side of the square robot", 0.0),
-      real_param("start_x", d.start_x, "start position x (known)"),
-      real_param("start_y", d.start_y, "start position y (known)"),
-      real_param("step_length", d.step_length, "length of a FORWARD/LEFT/RIGHT move", 1e-9),
-      real_param("obstacle_half_width", d.obstacle_half_width, "half side of a square obstacle",
-                 0.0),
-      real_list_param("obstacle_x_min", d.obstacle_x_min,
-                      "per obstacle: lowest centre x (the prior is uniform)"),
-      real_list_param("obstacle_x_max", d.obstacle_x_max, "per obstacle: highest centre x"),
-      real_list_param("obstacle_y_min", d.obstacle_y_min, "per obstacle: lowest centre y"),
-      real_list_param("obstacle_y_max", d.obstacle_y_max, "per obstacle: highest centre y"),
-      real_param("noise_sigma0", d.noise_sigma0,
-                 "SCAN noise std at range d is noise_sigma0 + noise_sigma2 * d^2", 1e-12),
-      real_param("noise_sigma2", d.noise_sigma2, "quadratic coefficient of the SCAN noise std",
-                 0.0),
-      real_param("collision_reward", d.collision_reward, "reward of a collision (terminal)"),
-      real_param("goal_reward", d.goal_reward, "reward of reaching the goal (terminal)"),
-      real_param("step_reward", d.step_reward, "reward of any other move"),
-      real_param("scan_reward", d.scan_reward, "reward of SCAN (sensor cost plus step cost)"),
-      real_param("discount", d.discount, "discount factor", 1e-9, 1.0),
-      int_param("max_steps", d.max_steps, "steps per run", 1),
-      choice_param("leaf", "lane", {"lane", "fo_value", "lane_path_belief", "lane_rollout"},
-                   "leaf estimate: the open-loop lane value under the prior (reads only the "
-                   "robot position); fo_value: the fully observed value (reads the hidden "
-                   "obstacles); lane_path_belief: the lane value over the root particles "
-                   "re-weighted by the episode's own history (belief-level leaf; the per-state "
-                   "heuristic stays the lane value); lane_rollout: a rollout of the lane policy "
-                   "the prior picks for the robot's cell, on the state's own obstacles"),
-      bool_param("backward_action", d.backward_action,
-                 "add a 5th action BACKWARD (0, -1); the paper lists 4"),
-  };
+  info.params = passage_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {
-    PassageConfig c;
-    c.area_width = p.real("area_width");
-    c.area_height = p.real("area_height");
-    c.goal_y = p.real("goal_y");
-    c.robot_half_width = p.real("robot_half_width");
-    c.start_x = p.real("start_x");
-    c.start_y = p.real("start_y");
-    c.step_length = p.real("step_length");
-    c.obstacle_half_width = p.real("obstacle_half_width");
-    c.obstacle_x_min = p.real_list("obstacle_x_min");
-    c.obstacle_x_max = p.real_list("obstacle_x_max");
-    c.obstacle_y_min = p.real_list("obstacle_y_min");
-    c.obstacle_y_max = p.real_list("obstacle_y_max");
-    c.noise_sigma0 = p.real("noise_sigma0");
-    c.noise_sigma2 = p.real("noise_sigma2");
-    c.collision_reward = p.real("collision_reward");
-    c.goal_reward = p.real("goal_reward");
-    c.step_reward = p.real("step_reward");
-    c.scan_reward = p.real("scan_reward");
-    c.discount = p.real("discount");
-    c.max_steps = static_cast<int>(p.integer("max_steps"));
-    const std::string& leaf = p.string("leaf");
-    c.leaf = leaf == "fo_value"           ? PassageLeaf::fo_value
-             : leaf == "lane_path_belief" ? PassageLeaf::lane_path_belief
-             : leaf == "lane_rollout"     ? PassageLeaf::lane_rollout
-                                          : PassageLeaf::lane;
-    c.backward_action = p.boolean("backward_action");
+    PassageConfig c = passage_params().options(p);
     Passage check(c);  // reject bad combinations at configuration time
     return std::make_shared<PassageFactory>(std::move(c));
   };
