@@ -1,4 +1,4 @@
-#include "../../core/src/solvers/pomcpow.hpp"
+#include "solvers/pomcpow.hpp"
 
 #include <gtest/gtest.h>
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../../core/src/solvers/despot.hpp"
+#include "solvers/despot.hpp"
 #include "labecop/simulator.hpp"
 #include "rock_sample/rock_sample.hpp"
 #include "tag/tag.hpp"

@@ -1,4 +1,4 @@
-#include "../../core/src/solvers/despot.hpp"
+#include "solvers/despot.hpp"
 
 #include <gtest/gtest.h>
 
