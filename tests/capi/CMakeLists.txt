@@ -1,4 +1,5 @@
-# The C ABI from C: normal use and misuse, header compatibility, exports.
+# The C ABI (capi/include/labecop/labecop.h) from C: normal use and misuse, header
+# compatibility, exports.
 add_executable(labecop_c_abi_test abi_test.c)
 set_target_properties(labecop_c_abi_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(labecop_c_abi_test PRIVATE labecop::labecop m)
@@ -45,3 +46,6 @@ if(LABECOP_WITH_LUA)
   add_test(NAME c_lua_abi COMMAND labecop_lua_abi_test)
   set_tests_properties(c_lua_abi PROPERTIES TIMEOUT 120)
 endif()
+
+get_property(capi_tests DIRECTORY PROPERTY TESTS)
+set_property(TEST ${capi_tests} APPEND PROPERTY LABELS unit capi)

@@ -20,3 +20,8 @@ if(Python3_Interpreter_FOUND AND TARGET labecop-cli AND LABECOP_WITH_LUA)
     set_tests_properties(cli_${case} PROPERTIES TIMEOUT 300)
   endforeach()
 endif()
+
+get_property(cli_tests DIRECTORY PROPERTY TESTS)
+if(cli_tests)
+  set_property(TEST ${cli_tests} APPEND PROPERTY LABELS unit cli)
+endif()
