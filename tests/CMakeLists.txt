@@ -52,18 +52,19 @@ function(labecop_add_gtests folder_label)
       list(GET arg_STATISTICAL ${at} statistical_filter)
     endif()
 
+    # Value-parameterised cases are named by their index (SandboxEscape.Y/3): the pretty
+    # form prints the parameter's bytes, addresses that vary between builds.
+    set(discover ${test_name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
     if(test_name MATCHES "_slow_test$")
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
-                           PROPERTIES TIMEOUT 1800 LABELS slow)
+      gtest_discover_tests(${discover} PROPERTIES TIMEOUT 1800 LABELS slow)
     elseif(statistical_filter STREQUAL "")
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60
-                           PROPERTIES TIMEOUT 600 LABELS unit)
+      gtest_discover_tests(${discover} PROPERTIES TIMEOUT 600 LABELS unit)
     else()
       if(NOT statistical_filter STREQUAL "*")
-        gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${statistical_filter}"
+        gtest_discover_tests(${discover} TEST_FILTER "-${statistical_filter}"
                              PROPERTIES TIMEOUT 600 LABELS unit)
       endif()
-      gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${statistical_filter}"
+      gtest_discover_tests(${discover} TEST_FILTER "${statistical_filter}"
                            PROPERTIES TIMEOUT 600 LABELS statistical)
     endif()
   endforeach()

@@ -1,4 +1,5 @@
-// Tiny models and helpers shared by the POMCP and ABT tests.
+// Tiny models and helpers shared by the tree solvers' tests (POMCP, ABT,
+// DESPOT) and the solver runs on Passage.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -23,6 +24,12 @@ inline std::unique_ptr<Planner> make_planner(const std::string& name, const Mode
   for (const auto& info : builtin_solvers())
     if (info.name == name) return info.create(model, params.resolved(info.params, name), seed);
   throw std::runtime_error("no solver " + name);
+}
+
+inline Params with_c(double c) {
+  Params p;
+  p.set("c", c);
+  return p;
 }
 
 // Common parts of the toy models: 1-D state and observation, the observation

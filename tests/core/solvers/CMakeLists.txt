@@ -5,8 +5,7 @@
 labecop_add_gtests(solvers
   INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/core/src
   STATISTICAL
-    abt_test "Abt.TigerDecisionsMatchTheOracleWhereTheGapIsLarge:Abt.TigerRunsListenUntilConfidentThenOpenTheRightDoor:Abt.LightDarkBeatsTheBestOpenLoopPolicy"
-    pomcp_test "Pomcp.TigerDecisionsMatchTheOracleWhereTheGapIsLarge:Pomcp.TigerRunsListenUntilConfidentThenOpenTheRightDoor:Pomcp.LightDarkBeatsTheBestOpenLoopPolicy"
+    pomcp_abt_test "TreeSolverRuns/*"
     pomcpow_test "Pomcpow.TigerListensUntilConfidentThenOpensTheRightDoor:Pomcpow.BeatsTheBestOpenLoopPolicyOnLightDark1D"
     despot_test "Despot.TigerListensUntilConfidentThenOpensTheRightDoor:Despot.RockSample7x8CheapBudget:Despot.TagCheapBudget:Despot.BeatsTheBestOpenLoopPolicyOnLightDark1D"
     labecop_light_dark_test "*"
