@@ -112,6 +112,15 @@ inline ParticleBelief point_belief(double s, std::size_t n = 10) {
   return b;
 }
 
+// The root statistics of one 10-episode search of TwoStage from its start.
+inline PlanStats plan_two_stage(const std::string& solver, const Params& params,
+                                std::uint64_t seed) {
+  TwoStage m;
+  auto planner = make_planner(solver, m, params, seed);
+  planner->plan(point_belief(0.0), {0.0, 10}, 10);
+  return planner->last_stats();
+}
+
 // Visit counts of UCB1 with +inf for unvisited actions on a deterministic
 // bandit (each action once, then argmax r + c sqrt(ln N / n)).
 inline std::vector<double> ucb1_reference_counts(const std::vector<double>& rewards, double c,

@@ -18,14 +18,9 @@ using namespace tree_testing;
 // 0.5 * V(second stage) at that time. With the max estimator V is r_first,
 // then 1 for good: action 0's samples sum to 0.5 r_first + 7 * 0.5 over 9.
 // With the mean estimator V after m samples is r_first, then (m - 1) / m.
+// (The visits and the ending action's value: TreeSolver.TwoStageRootKeepsTheActionThatGoesOn.)
 TEST(Abt, BackupsFreezeSamplesOfTheEstimatorsValue) {
-  TwoStage m;
-  auto planner = make_planner("abt", m, with_c(0.0), 5);
-  planner->plan(point_belief(0.0), {0.0, 10}, 10);
-  const PlanStats& st = planner->last_stats();
-  EXPECT_EQ(st.root_weight, (std::vector<double>{9, 1}));
-  EXPECT_DOUBLE_EQ(st.root_q[1], -10.0);
-  const double q = st.root_q[0];
+  const double q = plan_two_stage("abt", with_c(0.0), 5).root_q[0];
   EXPECT_TRUE(q == 3.5 / 9 || q == 4.0 / 9) << q;
 
   double mean_tail = 0.0;
@@ -34,9 +29,7 @@ TEST(Abt, BackupsFreezeSamplesOfTheEstimatorsValue) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     Params p = with_c(0.0);
     p.set("estimator", std::string("mean"));
-    auto mean = make_planner("abt", m, p, seed);
-    mean->plan(point_belief(0.0), {0.0, 10}, 10);
-    const double qm = mean->last_stats().root_q[0];
+    const double qm = plan_two_stage("abt", p, seed).root_q[0];
     const bool first_was_best = std::abs(qm - (0.5 + mean_tail) / 9) < 1e-12;
     EXPECT_TRUE(first_was_best || std::abs(qm - mean_tail / 9) < 1e-12) << qm;
     seen[first_was_best] = true;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "solvers/despot.hpp"
 #include "labecop/simulator.hpp"
 #include "rock_sample/rock_sample.hpp"
+#include "solvers/despot.hpp"
 #include "tag/tag.hpp"
 
 using namespace labecop;

@@ -159,6 +159,17 @@ TYPED_TEST(TreeSolver, DepthCapLeafIsHeuristicOrZero) {
   EXPECT_DOUBLE_EQ(deep->last_stats().root_q[0], (3.5 + 1.5 + 1.5) / 3);
 }
 
+// TwoStage with c = 0: the root tries both actions, then keeps action 0, whose
+// second stage is worth at least 0 against -10 for ending the episode now.
+// Action 0's value is where the solvers differ (Pomcp.ValuesAreMeanReturns,
+// Abt.BackupsFreezeSamplesOfTheEstimatorsValue).
+TYPED_TEST(TreeSolver, TwoStageRootKeepsTheActionThatGoesOn) {
+  const PlanStats st = plan_two_stage(TypeParam::kSolver, with_c(0.0), 5);
+  EXPECT_EQ(st.root_weight, (std::vector<double>{9, 1}));
+  EXPECT_DOUBLE_EQ(st.root_q[1], -10.0);
+  EXPECT_EQ(st.action, 0);
+}
+
 TYPED_TEST(TreeSolver, NoBudgetOrTerminalBeliefFallsBackToARandomActionWithAFlag) {
   TwoStage m;
   auto planner = make<TypeParam>(m, with_c(1.0), 5);

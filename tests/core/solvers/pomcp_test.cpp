@@ -16,15 +16,9 @@ using namespace tree_testing;
 // (rewards 1 and 0, in either order) and then keeps the better one with c = 0.
 // Returns of action 0 over 10 episodes: 0 (its first, a new node), 0.5 * 1,
 // 0.5 * 0, then 6 times 0.5: a mean of 3.5 / 9 whatever the order.
+// (The visits and the ending action's value: TreeSolver.TwoStageRootKeepsTheActionThatGoesOn.)
 TEST(Pomcp, ValuesAreMeanReturns) {
-  TwoStage m;
-  auto planner = make_planner("pomcp", m, with_c(0.0), 5);
-  planner->plan(point_belief(0.0), {0.0, 10}, 10);
-  const PlanStats& st = planner->last_stats();
-  EXPECT_EQ(st.root_weight, (std::vector<double>{9, 1}));
-  EXPECT_DOUBLE_EQ(st.root_q[0], 3.5 / 9);
-  EXPECT_DOUBLE_EQ(st.root_q[1], -10.0);
-  EXPECT_EQ(st.action, 0);
+  EXPECT_DOUBLE_EQ(plan_two_stage("pomcp", with_c(0.0), 5).root_q[0], 3.5 / 9);
 }
 
 // reuse_tree is off by default: planning again on the same planner starts
