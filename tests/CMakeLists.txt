@@ -7,7 +7,7 @@ include(GoogleTest)
 # and the label of its folder (core, solvers, scenarios, lua, capi, cli):
 #   unit         exact or deterministic checks, quick;
 #   statistical  verdicts on means, rates or decisions over many seeded runs, episodes or
-#                plans (a change of the random draws can move them), under a minute each;
+#                plans (a change of the random draws can move them), up to about a minute each;
 #   slow         statistical runs of minutes, the files named *_slow_test.cpp.
 # `ctest -LE slow` skips the long runs; CI (scripts/test.sh) runs everything.
 
