@@ -1,4 +1,5 @@
-// Tiny models and helpers shared by the POMCP and ABT tests.
+// Tiny models and helpers shared by the tree solvers' tests (POMCP, ABT,
+// DESPOT) and the solver runs on Passage.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -23,6 +24,12 @@ inline std::unique_ptr<Planner> make_planner(const std::string& name, const Mode
   for (const auto& info : builtin_solvers())
     if (info.name == name) return info.create(model, params.resolved(info.params, name), seed);
   throw std::runtime_error("no solver " + name);
+}
+
+inline Params with_c(double c) {
+  Params p;
+  p.set("c", c);
+  return p;
 }
 
 // Common parts of the toy models: 1-D state and observation, the observation
@@ -103,6 +110,15 @@ inline ParticleBelief point_belief(double s, std::size_t n = 10) {
   ParticleBelief b(1);
   for (std::size_t i = 0; i < n; ++i) b.push_back(std::span<const double>(&s, 1));
   return b;
+}
+
+// The root statistics of one 10-episode search of TwoStage from its start.
+inline PlanStats plan_two_stage(const std::string& solver, const Params& params,
+                                std::uint64_t seed) {
+  TwoStage m;
+  auto planner = make_planner(solver, m, params, seed);
+  planner->plan(point_belief(0.0), {0.0, 10}, 10);
+  return planner->last_stats();
 }
 
 // Visit counts of UCB1 with +inf for unvisited actions on a deterministic

@@ -1,23 +1,26 @@
 // LABECOP on LightDark1D at a fixed episode budget: a statistical bound with
-// fixed seeds (see the justification next to the bound).
+// fixed seeds (see the justification next to the bound), over 30 runs in
+// labecop_light_dark_test.cpp and over 100 in labecop_light_dark_slow_test.cpp.
+#pragma once
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "labecop/registry.hpp"
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
 
-using namespace labecop;
+namespace labecop::light_dark_runs {
 
-namespace {
 struct Summary {
   double mean, ci95, mean_steps;
 };
-Summary run_many(int runs, std::int64_t episodes, double c, std::uint64_t seed) {
+
+inline Summary run_many(int runs, std::int64_t episodes, double c, std::uint64_t seed) {
   LightDark1D m;
   LabecopOptions o;
   o.c = c;
@@ -38,10 +41,8 @@ Summary run_many(int runs, std::int64_t episodes, double c, std::uint64_t seed) 
   const double sd = std::sqrt(std::max(0.0, sum2 / runs - mean * mean) * runs / (runs - 1));
   return {mean, 1.96 * sd / std::sqrt(runs), steps / runs};
 }
-}  // namespace
 
-TEST(LabecopLightDark, BeatsEveryOpenLoopPolicyAtAFixedBudget) {
-  const int runs = std::getenv("LABECOP_LONG") ? 100 : 30;
+inline void expect_beats_every_open_loop_policy(int runs) {
   const Summary s = run_many(runs, 1000, 20.0, 1);
   std::printf("labecop light_dark_1d: %d runs, 1000 episodes/step: %.2f +- %.2f, %.1f steps\n",
               runs, s.mean, s.ci95, s.mean_steps);
@@ -58,3 +59,5 @@ TEST(LabecopLightDark, BeatsEveryOpenLoopPolicyAtAFixedBudget) {
   EXPECT_GT(s.mean, open_loop + 4.4);
   EXPECT_LT(s.mean, 78.44);  // the fully observed mean of V* over b0 bounds every policy
 }
+
+}  // namespace labecop::light_dark_runs
