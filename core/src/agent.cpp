@@ -63,7 +63,7 @@ const SirReport& Agent::update(int action, std::span<const double> o, bool termi
   if (terminal) return last_report_;
   if (!filter_) throw std::logic_error("Agent::update before reset or set_belief");
   last_report_ = filter_->update(belief_, action, o, terminal, filter_rng_);
-  planner_.observe(action, o, belief_);
+  planner_.update(action, o, belief_);
   return last_report_;
 }
 

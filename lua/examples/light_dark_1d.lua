@@ -1,4 +1,4 @@
--- LightDark1D (Sunberg's SimpleLightDark, scenarios.md §2) as a Lua model: the
+-- LightDark1D (Sunberg's SimpleLightDark, docs/scenarios.md §LightDark) as a Lua model: the
 -- same model as the native scenario `light_dark_1d`, draw for draw. With the
 -- same seed it produces the same episodes, because every function below makes
 -- the same generator calls in the same order and the same floating-point

@@ -361,7 +361,8 @@ const ParamBinder<Factory4DofConfig>& factory_4dof_params() {
                   {{"distance", Factory4DofLeaf::distance},
                    {"path_distance", Factory4DofLeaf::path_distance},
                    {"rollout", Factory4DofLeaf::rollout}},
-                  "leaf estimate: V_h from the joint distance to q* (spec 4.5), V_h from the "
+                  "leaf estimate: V_h from the joint distance to q* (docs/scenarios.md "
+                  "§Factory.4), V_h from the "
                   "moves along a collision-free joint-space grid path to the goal, or random "
                   "rollouts");
   return binder;

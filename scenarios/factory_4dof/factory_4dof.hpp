@@ -1,6 +1,6 @@
-// 4DOF-Factory (scenarios.md §4): a torque-controlled 4-joint arm simulated
-// with ODE, collisions against the factory's boxes checked with FCL, a 7-D
-// observation of the end-effector position and the joint velocities.
+// 4DOF-Factory (docs/scenarios.md §Factory; docs/factory_4dof.md): a torque-controlled 4-joint arm
+// simulated with ODE, collisions against the factory's boxes checked with FCL, a 7-D observation of
+// the end-effector position and the joint velocities.
 //
 // The model; its parts are kinematics.hpp (the arm's geometry), ode_world.hpp
 // (its dynamics), fcl_collision.hpp (the obstacles) and cost_to_go.hpp (the

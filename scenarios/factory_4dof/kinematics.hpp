@@ -46,7 +46,7 @@ struct Pose {
   }
 };
 
-// Link frames T1..T4 of §4.1 at joint angles q (4 values).
+// Link frames T1..T4 of docs/scenarios.md §Factory.4 at joint angles q (4 values).
 std::array<Pose, kJoints> forward_kinematics(std::span<const double> q);
 // The tip, link4's point (1, 0, 0) (cfg goalLinkPoint).
 std::array<double, 3> tip_position(std::span<const double> q);
@@ -64,10 +64,10 @@ struct BodyVelocities {
 };
 BodyVelocities body_velocities(const std::array<Pose, kJoints>& frames, std::span<const double> qd);
 
-// OPPT's velocity snap after a substep (scenarios.md §4.3): joints 2..4 in
-// chain order are clamped to their soft velocity limit minus 1e-7; setting a
-// joint's rate keeps its descendants' world angular velocities, which changes
-// their joint rates. Joint 1 is never clamped. Returns whether qd changed.
+// OPPT's velocity snap after a substep (docs/scenarios.md §Factory.3; docs/factory_4dof.md):
+// joints 2..4 in chain order are clamped to their soft velocity limit minus 1e-7; setting a joint's
+// rate keeps its descendants' world angular velocities, which changes their joint rates. Joint 1 is
+// never clamped. Returns whether qd changed.
 bool snap_joint_velocities(std::span<const double> q, std::span<double> qd);
 
 }  // namespace labecop::factory4dof

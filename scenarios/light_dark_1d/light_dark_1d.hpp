@@ -1,4 +1,4 @@
-// LightDark1D, Sunberg's SimpleLightDark (scenarios.md §2).
+// LightDark1D, Sunberg's SimpleLightDark (docs/scenarios.md §LightDark).
 #pragma once
 
 #include <vector>
@@ -8,16 +8,16 @@
 namespace labecop {
 
 struct LightDark1DConfig {
-  double light = 10.0;       // where the noise is smallest
-  double sigma_min = 1e-4;   // σ(s) = |s - light| + sigma_min
-  int init_min = -30;        // b0 uniform over the integers init_min..init_max
+  double light = 10.0;      // where the noise is smallest
+  double sigma_min = 1e-4;  // σ(s) = |s - light| + sigma_min
+  int init_min = -30;       // b0 uniform over the integers init_min..init_max
   int init_max = 30;
-  int clamp = 60;            // positions stay in [-clamp, clamp]
+  int clamp = 60;  // positions stay in [-clamp, clamp]
   int max_steps = 100;
   double discount = 0.95;
-  bool rollout_leaf = false; // random rollouts instead of V*(s) at leaves
+  bool rollout_leaf = false;         // random rollouts instead of V*(s) at leaves
   bool constant_upper_bound = true;  // DESPOT upper bound 100 (Sunberg) instead of V*(s)
-  bool qmdp_default_policy = false;   // DESPOT lower bound: QMDP rollouts before the bound
+  bool qmdp_default_policy = false;  // DESPOT lower bound: QMDP rollouts before the bound
 };
 
 class LightDark1D final : public Model {
@@ -40,11 +40,10 @@ class LightDark1D final : public Model {
                   std::span<double> o) const override;
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
-  void obs_log_density_batch(std::span<const double> states, int action,
-                             std::span<const double> o, std::span<double> out) const override;
+  void obs_log_density_batch(std::span<const double> states, int action, std::span<const double> o,
+                             std::span<double> out) const override;
   bool predict_gaussian_observation(std::span<const double> s_next, int action,
-                                    std::span<double> mean,
-                                    std::span<double> std) const override;
+                                    std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[0] == terminal_; }
   bool is_observation_informative(int action) const override { return action != kDeclare; }
   bool has_heuristic() const override { return !config_.rollout_leaf; }
@@ -55,7 +54,7 @@ class LightDark1D final : public Model {
   bool has_stochastic_transitions() const override { return false; }
 
   bool reward_bounds(double& r_min, double& r_max) const override;
-  // V*(s), or the constant 100 (scenarios.md §2.2): no policy does better.
+  // V*(s), or the constant 100 (docs/scenarios.md §LightDark.2): no policy does better.
   bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double> s) const override;
   // The blind policy "declare now": +100 at 0, -100 elsewhere.

@@ -11,9 +11,9 @@ namespace labecop {
 
 class Passage;
 
-// §3.5 "lane_path_belief": the best lane value over the root particles, each
-// re-weighted by the likelihood of the episode's own SCAN readings and by
-// having survived the episode's moves.
+// docs/scenarios.md §Passage.5 "lane_path_belief": the best lane value over the root particles,
+// each re-weighted by the likelihood of the episode's own SCAN readings and by having survived the
+// episode's moves.
 class PassagePathBeliefLeaf final : public BeliefLeaf {
  public:
   explicit PassagePathBeliefLeaf(const Passage& model);

@@ -7,7 +7,7 @@
 
 namespace labecop {
 
-// Leaf estimates of §3.5. `lane` and `lane_path_belief` read only the robot
+// Leaf estimates of docs/scenarios.md §Passage.5. `lane` and `lane_path_belief` read only the robot
 // position (the latter adds the episode's own history at belief level);
 // `fo_value` reads the hidden obstacles and is kept as a documented variant.
 // `lane_rollout` is a rollout of that same blind lane policy: it reads the
@@ -40,7 +40,8 @@ struct PassageConfig {
   double discount = 0.95;
   int max_steps = 50;
   PassageLeaf leaf = PassageLeaf::lane;
-  bool backward_action = false;  // a 5th action BACKWARD (0, -1), off as in §6 2.1
+  bool backward_action =
+      false;  // a 5th action BACKWARD (0, -1), off as in docs/scenarios.md §Passage.8 item 1
 };
 
 namespace passage {

@@ -315,7 +315,8 @@ ScenarioInfo passage_info() {
   ScenarioInfo info;
   info.name = "passage";
   info.doc =
-      "Hoerger & Kurniawati's Passage (scenarios.md §3): a robot passes three obstacles with "
+      "Hoerger & Kurniawati's Passage (docs/scenarios.md §Passage; docs/passage.md): a robot "
+      "passes three obstacles with "
       "uncertain positions; FORWARD/LEFT/RIGHT/SCAN, SCAN returns noisy ranges";
   info.params = passage_params().table();
   info.make_factory = [](const Params& p) -> std::shared_ptr<const ModelFactory> {

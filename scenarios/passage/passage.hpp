@@ -1,5 +1,5 @@
-// Passage (scenarios.md §3): a holonomic robot on a lattice walks through a band
-// of three obstacles whose positions are hidden; SCAN measures noisy ranges.
+// Passage (docs/scenarios.md §Passage; docs/passage.md): a holonomic robot on a lattice walks
+// through a band of three obstacles whose positions are hidden; SCAN measures noisy ranges.
 //
 // The model; its parts are config.hpp (the parameters), lattice.hpp (cells,
 // moves and their collision tests), lane_values.hpp (the lane policy's values)
@@ -52,7 +52,7 @@ class Passage final : public Model {
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   bool has_stochastic_transitions() const override { return false; }
 
-  // DESPOT's bounds (solvers.md §6.3, §6.5). Upper: V_FO, the value with the
+  // DESPOT's bounds (docs/solvers.md §DESPOT.3, §DESPOT.4). Upper: V_FO, the value with the
   // obstacles known; where no path reaches the goal, V_FO's -1000 is not a
   // bound (crashing later, or never, is worth more), so the bound there is the
   // best any goal-less run can earn. Lower: the prior lane policy of the robot's cell (the
@@ -79,7 +79,7 @@ class Passage final : public Model {
   double noise_sigma(double distance) const {
     return config_.noise_sigma0 + config_.noise_sigma2 * distance * distance;
   }
-  // Swept-box test of §3.3 for a translation (x, y) -> (x_next, y_next):
+  // Swept-box test of docs/scenarios.md §Passage.3 for a translation (x, y) -> (x_next, y_next):
   // leaving F, or overlapping an obstacle's open interior, is a collision.
   // `obstacles` holds (X_i, Y_i) pairs.
   bool move_hits_border(double x, double y, double x_next, double y_next) const {

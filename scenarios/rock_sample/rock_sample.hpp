@@ -1,4 +1,4 @@
-// RockSample(n, k) as in the DESPOT C++ examples (scenarios.md §5.1): a move
+// RockSample(n, k) as in the DESPOT C++ examples (docs/scenarios.md §RockSample): a move
 // into the north, south or west edge costs -100 and leaves the robot in place,
 // EAST off the map earns +10 and ends the episode.
 #pragma once

@@ -1,4 +1,4 @@
-// Tag as in the DESPOT C++ examples (scenarios.md §5.2): 29 free cells, the
+// Tag as in the DESPOT C++ examples (docs/scenarios.md §Tag): 29 free cells, the
 // opponent steps away from the robot's position before the robot moves, the
 // robot sees its own cell, or "same cell" when it stands on the opponent.
 #pragma once

@@ -1,4 +1,4 @@
-// Tiger, the classic reset reading with a fixed horizon (scenarios.md §5.3).
+// Tiger, the classic reset reading with a fixed horizon (docs/scenarios.md §Tiger).
 #pragma once
 
 #include "labecop/registry.hpp"
@@ -8,7 +8,7 @@ namespace labecop {
 struct TigerConfig {
   int max_steps = 90;  // the horizon H; every run lasts exactly H steps
   double discount = 0.95;
-  // Leaf estimate: false = random rollouts (the default of solvers.md §1.5),
+  // Leaf estimate: false = random rollouts (the default of docs/solvers.md §Shared.4),
   // true = 0, which reads nothing; random rollouts open doors and are worth
   // about -100 per opening, which swamps the values near the root.
   bool zero_leaf = false;

@@ -20,7 +20,7 @@ class CountingPlanner final : public Planner {
     stats_.action = LightDark1D::kDeclare;
     return stats_.action;
   }
-  void observe(int, std::span<const double>, const ParticleBelief&) override { ++observed; }
+  void update(int, std::span<const double>, const ParticleBelief&) override { ++observed; }
   void reset() override { ++resets; }
   const PlanStats& last_stats() const override { return stats_; }
 

@@ -153,7 +153,7 @@ TEST_F(ExperimentTest, SummaryMatchesTheRuns) {
     EXPECT_DOUBLE_EQ(s.mean_steps, mean_steps);
   }
   EXPECT_EQ(r.summaries[1].params_json, "{\"k\":7}");
-  // The interfaces.md shape.
+  // The shape of docs/toml-reference.md, "Summary (--format json)".
   const nlohmann::json j = nlohmann::json::parse(r.summary_json);
   EXPECT_EQ(j.at("model").get<std::string>(), "light_dark_1d");
   EXPECT_EQ(j.at("runs").get<double>(), 8.0);

@@ -1,5 +1,5 @@
-// 4DOF-Factory (scenarios.md §4): the ODE arm against a closed-form multibody
-// oracle, the FCL collision check, determinism, the observation density and
+// 4DOF-Factory (docs/scenarios.md §Factory; docs/factory_4dof.md): the ODE arm against a
+// closed-form multibody oracle, the FCL collision check, determinism, the observation density and
 // the rewards.
 #include "factory_4dof/factory_4dof.hpp"
 
@@ -49,9 +49,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 #pragma GCC diagnostic pop
 
 // ------------------------------------------------------------------- oracle
-// A closed-form model of the arm written from the spec alone (§4.1):
-// recursive Newton-Euler for the inverse dynamics, the Jacobian form of the
-// mass matrix as a second opinion, RK4 for short integrations.
+// A closed-form model of the arm written from the model definition alone (docs/scenarios.md
+// §Factory.4): recursive Newton-Euler for the inverse dynamics, the Jacobian form of the mass
+// matrix as a second opinion, RK4 for short integrations.
 namespace oracle {
 
 using Eigen::Matrix3d;
@@ -461,7 +461,7 @@ TEST(Factory4DofDynamics, VelocitySnapKeepsDescendantWorldAngularVelocities) {
 
 TEST(Factory4DofDynamics, ClampAndCutOffKeepEveryStepValid) {
   // Bang-bang torques without gravity drive q̇2, q̇3 past 2 rad/s within an
-  // action unless the clamp holds them (scenarios.md review change 1).
+  // action unless the clamp holds them (docs/scenarios.md §Factory.3).
   Factory4DofConfig config;
   config.arm.gravity = false;
   config.obstacles.clear();
@@ -653,7 +653,7 @@ TEST(Factory4DofModel, ObservationDensityIsTheNormalisedGaussianOfTheSampler) {
   }
   EXPECT_NEAR(from_prediction, model.obs_log_density(s, 3, o), 1e-10);
 
-  // Normalised bounds for the distance discretiser (solvers.md decision 2).
+  // Normalised bounds for the distance discretiser (docs/solvers.md §Shared.6, decision J2).
   std::array<double, 7> lo{}, hi{};
   model.observation_bounds(lo, hi);
   const double expected_hi[7] = {5, 5, 5, 6, 2, 2, 2};

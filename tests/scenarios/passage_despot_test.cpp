@@ -1,4 +1,4 @@
-// DESPOT on Passage with the paper's K = 300 and D = 8 (solvers.md §1.6) at a
+// DESPOT on Passage with the paper's K = 300 and D = 8 (docs/solvers.md §Shared.10) at a
 // fixed trial budget. Its bounds are the scenario's (V_FO above, the prior lane
 // policy below), so it must beat the never-SCAN policy and it must scan.
 #include "passage_runs.hpp"

@@ -15,7 +15,7 @@
 
 namespace labecop::passage_runs {
 
-// §3.6: lane 1 (or 7) straight up, exact.
+// docs/scenarios.md §Passage.6: lane 1 (or 7) straight up, exact.
 constexpr double kNeverScanValue = 355.1;
 // No policy beats the 5-move FORWARD path through lane 4: -(1 - γ^4)/(1 - γ) + 1000 γ^4.
 constexpr double kBestPossible = 810.8;

@@ -133,7 +133,7 @@ TEST(Passage, InitialBeliefIsTheSpecPrior) {
   }
 }
 
-// ---- geometry (§3.3, §3.4) ---------------------------------------------------
+// ---- geometry (docs/scenarios.md §Passage.3, §Passage.4) ---------------------
 
 TEST(Passage, LatticeLanesAndBorder) {
   Passage m;
@@ -278,7 +278,8 @@ TEST(Passage, LaneBlockingRuleAndOneLaneAlwaysFree) {
 
 TEST(Passage, LaneFreeProbabilitiesUnderThePrior) {
   Passage m;
-  const double spec[7] = {0.777, 0.303, 0.341, 0.299, 0.342, 0.300, 0.776};  // §3.4 (MC)
+  const double spec[7] = {0.777, 0.303, 0.341, 0.299,
+                          0.342, 0.300, 0.776};  // docs/scenarios.md §Passage.4 (MC)
   const double lo[3] = {1.25, 3.0, 4.75}, hi[3] = {3.25, 5.0, 6.75};
   const int start = m.cell_of(4.0, 0.5);
   for (int k = 0; k < 7; ++k) {
@@ -291,10 +292,11 @@ TEST(Passage, LaneFreeProbabilitiesUnderThePrior) {
     }
     // The lane policy from the start succeeds iff the lane is free.
     EXPECT_NEAR(m.lane_success_probability(start, k), exact, 1e-12) << "lane " << lane;
-    // The spec's table is a 2e5-sample Monte Carlo: 4 standard errors ≈ 0.0042.
+    // The table of docs/scenarios.md §Passage.4 is a 2e5-sample Monte Carlo: 4 standard errors ≈
+    // 0.0042.
     EXPECT_NEAR(exact, spec[k], 0.0042) << "lane " << lane;
   }
-  // Monte Carlo through step(), fixed seed, against the spec's table.
+  // Monte Carlo through step(), fixed seed, against that table.
   Rng rng(2024);
   const int n = 100000;
   std::array<int, 7> free_count{};
@@ -544,16 +546,16 @@ TEST(Passage, SameSeedSameObservations) {
   }
 }
 
-// ---- leaf values and reference values (§3.4-§3.6) -----------------------------
+// ---- leaf values and reference values (docs/scenarios.md §Passage.4-§Passage.6) ---
 
 TEST(Passage, FullyObservedPathReturns) {
   Passage m;
-  // §3.4: shortest path through lane k has |k - 4| + 5 moves.
+  // docs/scenarios.md §Passage.4: shortest path through lane k has |k - 4| + 5 moves.
   EXPECT_NEAR(m.path_return(5, true), 810.8, 0.05);
   EXPECT_NEAR(m.path_return(6, true), 769.3, 0.05);
   EXPECT_NEAR(m.path_return(7, true), 729.8, 0.05);
   EXPECT_NEAR(m.path_return(8, true), 692.3, 0.05);
-  EXPECT_NEAR(m.path_return(5, false), -818.22, 0.005);  // §3.6
+  EXPECT_NEAR(m.path_return(5, false), -818.22, 0.005);  // docs/scenarios.md §Passage.6
   EXPECT_NEAR(m.path_return(6, false), -778.31, 0.005);
   EXPECT_EQ(m.path_return(1, false), -1000.0);
 }
@@ -564,7 +566,7 @@ TEST(Passage, NoScanReferenceValueIsExact) {
   auto ret = [&](int n, double last) {
     return -(1 - std::pow(g, n - 1)) / (1 - g) + last * std::pow(g, n - 1);
   };
-  // §3.6: lane 1 is blocked iff X_1 < 1.7 (0.225); then collision on move 5
+  // docs/scenarios.md §Passage.6: lane 1 is blocked iff X_1 < 1.7 (0.225); then collision on move 5
   // when Y_1 < 3.2 (0.7), else on move 6.
   const double reference =
       0.775 * ret(8, 1000) + 0.225 * (0.7 * ret(5, -1000) + 0.3 * ret(6, -1000));
@@ -658,7 +660,7 @@ TEST(Passage, FullyObservedValue) {
   Passage w(wide);
   EXPECT_EQ(w.fully_observed_value(make_state(4, 0.5, {2.5, 3, 4.5, 3, 6.5, 3})), -1000.0);
 
-  // The oracle row of §3.6: E[V_FO] under b0 = 769.2.
+  // The oracle row of docs/scenarios.md §Passage.6: E[V_FO] under b0 = 769.2.
   Rng rng(769);
   const int n = 20000;
   std::vector<double> s(9);
@@ -673,7 +675,7 @@ TEST(Passage, FullyObservedValue) {
   EXPECT_NEAR(mean, 769.2, 4 * se + 0.1);
 }
 
-// ---- belief-level leaf (§3.5 lane_path_belief) --------------------------------
+// ---- belief-level leaf (docs/scenarios.md §Passage.5, lane_path_belief) -------
 
 namespace {
 
@@ -873,7 +875,8 @@ TEST(Passage, DespotBoundsBracketAndMatchTheLanePolicy) {
     const int a = m.state_policy_action(s);
     EXPECT_EQ(a, x < lane_x ? Passage::kRight : x > lane_x ? Passage::kLeft : Passage::kForward);
   }
-  // From the start the best lane is an outer one (the no-SCAN policy of §3.6).
+  // From the start the best lane is an outer one (the no-SCAN policy of docs/scenarios.md
+  // §Passage.6).
   const double start_lane = m.lane_x(m.best_lane(m.cell_of(4, 0.5)));
   EXPECT_TRUE(start_lane == 1.0 || start_lane == 7.0) << start_lane;
   EXPECT_EQ(m.particle_lower_bound(make_state(3, 5.5, {2, 3, 4, 3, 6, 3}, Passage::kGoal)), 0.0);

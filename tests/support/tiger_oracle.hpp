@@ -1,4 +1,4 @@
-// Exact finite-horizon values of Tiger (scenarios.md §5.3): after a net count k
+// Exact finite-horizon values of Tiger (docs/scenarios.md §Tiger): after a net count k
 // of HEAR-LEFT minus HEAR-RIGHT since the last opening, P(TIGER-LEFT) =
 // 0.85^k / (0.85^k + 0.15^k); an opening resets k to 0. So V*_n is a recursion
 // over (k, steps left n). Shared by the Tiger, POMCP and ABT tests.

@@ -143,7 +143,7 @@ inline std::vector<double> ucb1_reference_counts(const std::vector<double>& rewa
   return n;
 }
 
-// The best open-loop value of LightDark1D (scenarios.md §2.1) from b0 = U{-30..30}:
+// The best open-loop value of LightDark1D (docs/scenarios.md §LightDark.1) from b0 = U{-30..30}:
 // any fixed move sequence maps s0 to clamp(s0 + c, L, U) for some (c, L, U)
 // (clamped shifts compose that way), so a breadth-first search over those
 // triples covers every move sequence. Declaring after T moves is worth

@@ -1,4 +1,4 @@
-// 4DOF-Factory planned fully observed with LABECOP (scenarios.md §6, question
+// 4DOF-Factory planned fully observed with LABECOP (docs/scenarios.md §Factory.2, item
 // 4.4): the planner's belief is the true state as its only particle, the
 // world applies the scenario's control noise, and the goal rate and return
 // are recorded. Episode budgets make it reproducible.

@@ -1,4 +1,4 @@
-// Is the 4DOF-Factory goal reachable? (scenarios.md §6, question 4.4)
+// Is the 4DOF-Factory goal reachable? (docs/scenarios.md §Factory.2, item 4)
 //
 // A noise-free beam search over the 16 actions with the scenario's own
 // dynamics, collision and goal tests. Successors are pooled by a grid cell of

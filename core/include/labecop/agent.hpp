@@ -46,7 +46,7 @@ class Agent {
   int plan(const Budget& budget, int steps_left = 0);
 
   // After executing `action` and observing `o`: one SIR update of the belief,
-  // then Planner::observe. When the real system reached a terminal state the
+  // then Planner::update. When the real system reached a terminal state the
   // episode is over, so neither is updated (the step is still counted).
   const SirReport& update(int action, std::span<const double> o, bool terminal = false);
 

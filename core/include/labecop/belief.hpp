@@ -1,4 +1,4 @@
-// Weighted particle beliefs and the shared SIR filter (solvers.md §1.3).
+// Weighted particle beliefs and the shared SIR filter (docs/solvers.md §Shared.2).
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Observation discretisers for the tree solvers that branch on observations
-// (POMCP, ABT, DESPOT; solvers.md §1.4 and judgement-call decisions 2, 5, 6).
+// (POMCP, ABT, DESPOT; docs/solvers.md §Shared.6, decisions J2, J5, J6).
 //
 // Two parts:
 //  * ObservationDiscretiser: the configuration of one planner (kind, cell

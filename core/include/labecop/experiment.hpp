@@ -92,7 +92,7 @@ struct ExperimentResult {
   std::string first_error;  // "<solver> run <i>: <message>" of the first failed run
   int threads = 1;
   std::string model_name;
-  std::string summary_json;  // docs/interfaces.md's --format json object
+  std::string summary_json;  // docs/toml-reference.md's --format json object
   bool ok() const { return failed_runs == 0 && !cancelled; }
 };
 
@@ -107,7 +107,7 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
 std::vector<SolverSummary> summarise(const ExperimentPlan& plan, std::span<const RunRecord> runs,
                                      const std::vector<std::string>& solvers = {});
 
-// docs/interfaces.md's summary object: {"model", "runs", "seed", "results": [...]}.
+// docs/toml-reference.md's summary object: {"model", "runs", "seed", "results": [...]}.
 std::string summary_json(const ExperimentPlan& plan, std::span<const SolverSummary> rows);
 
 // The JSON Lines record of one run ({"type":"run", ...}).

@@ -1,4 +1,4 @@
-// Leaf value estimates shared by the tree solvers (solvers.md §1.5).
+// Leaf value estimates shared by the tree solvers (docs/solvers.md §Shared.4).
 #pragma once
 
 #include <span>

@@ -24,7 +24,7 @@ struct StepResult {
   bool terminal = false;
 };
 
-// Optional belief-level leaf estimate (solvers.md §8, prototype decision 9):
+// Optional belief-level leaf estimate (docs/solvers.md §Shared.4, decision P9):
 // prepared once per planning step from the root particles, then asked for the
 // value at the end of an episode given the episode's action/observation history.
 class BeliefLeaf {
@@ -73,7 +73,7 @@ class Model {
   // noise per component. When this returns true for (s', a), obs_log_density
   // must be exactly that normalised density,
   // Σ_k [-0.5·((o_k - mean_k)/std_k)² - ln std_k - 0.5·ln 2π]; LABECOP then
-  // caches the prediction once per stored state (spec §2.11) and mixes cached
+  // caches the prediction once per stored state (docs/solvers.md §LABECOP.9) and mixes cached
   // and direct evaluations freely.
   virtual bool predict_gaussian_observation(std::span<const double> /*s_next*/, int /*action*/,
                                             std::span<double> /*mean*/,
@@ -113,7 +113,7 @@ class Model {
   // Stochastic transitions? When false, SIR re-proposing cannot help.
   virtual bool has_stochastic_transitions() const { return true; }
 
-  // ---- [Optional] DESPOT bounds (solvers.md §6.3, §6.5) -------------------
+  // ---- [Optional] DESPOT bounds (docs/solvers.md §DESPOT.3, §DESPOT.4) -------------------
   // Bounds on every one-step reward, when the model knows them. DESPOT uses
   // them as its last-resort bounds: max(r_max, 0) / (1 - γ) above and
   // min(r_min, 0) / (1 - γ) below (both valid for any policy).

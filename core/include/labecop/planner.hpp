@@ -44,13 +44,13 @@ class BudgetClock {
 
 struct PlanStats {
   int action = -1;
-  std::int64_t episodes = 0;         // iterations of the outer search loop
-  std::int64_t terminal_samples = 0; // root samples that were already terminal
+  std::int64_t episodes = 0;          // iterations of the outer search loop
+  std::int64_t terminal_samples = 0;  // root samples that were already terminal
   double plan_time_s = 0.0;
-  int max_depth_reached = 0;         // deepest belief depth (root = 1)
-  bool fallback_action = false;      // no episode informed the choice
-  std::vector<double> root_q;        // Q̂(b, a); NaN for actions never tried
-  std::vector<double> root_weight;   // visit count or weight per root action
+  int max_depth_reached = 0;        // deepest belief depth (root = 1)
+  bool fallback_action = false;     // no episode informed the choice
+  std::vector<double> root_q;       // Q̂(b, a); NaN for actions never tried
+  std::vector<double> root_weight;  // visit count or weight per root action
 };
 
 // One planning context at a time: the planner owns its search structures and
@@ -65,8 +65,8 @@ class Planner {
 
   // The real system executed `action` and returned `o`; `updated` is the new
   // SIR belief. Planners that reuse their tree (ABT) act on it; default: nothing.
-  virtual void observe(int /*action*/, std::span<const double> /*o*/,
-                       const ParticleBelief& /*updated*/) {}
+  virtual void update(int /*action*/, std::span<const double> /*o*/,
+                      const ParticleBelief& /*updated*/) {}
 
   // Forget everything from earlier runs (a new run starts).
   virtual void reset() {}

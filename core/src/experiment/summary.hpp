@@ -1,4 +1,4 @@
-// The summary object (docs/interfaces.md's --format json) as a JSON value, for
+// The summary object (docs/toml-reference.md's --format json) as a JSON value, for
 // the result file's closing record.
 #pragma once
 

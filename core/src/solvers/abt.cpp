@@ -109,7 +109,7 @@ int AbtPlanner::add_entry(std::span<const double> s, int node) {
 }
 
 double AbtPlanner::leaf_value(std::span<const double> s, int a_prev, int depth) {
-  // Past the run's last step the run really ends: 0 (judgement-call decision 1).
+  // Past the run's last step the run really ends: 0 (docs/solvers.md §Shared.3, decision J1).
   if (depth > steps_left_) return 0.0;
   return leaf_(s, a_prev, depth, rng_);
 }
@@ -222,7 +222,7 @@ void AbtPlanner::backup(int first_entry, double last_value) {
 
 bool AbtPlanner::register_root_particles(const ParticleBelief& belief) {
   // The histories of earlier steps were dropped when the root moved; the
-  // root's particles are this belief's, each a one-entry sequence (§5.4).
+  // root's particles are this belief's, each a one-entry sequence (docs/solvers.md §ABT.4).
   histories_.clear();
   std::fill_n(tree_.first_particle.begin(), tree_.size, -1);
   root_particles_.clear();
@@ -274,7 +274,7 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
   const bool weighted = register_root_particles(belief);
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {
-    ++episodes;  // one single_search (§1.2)
+    ++episodes;  // one single_search (docs/solvers.md §Shared.1)
     if (root_particles_.empty()) {
       ++stats_.terminal_samples;  // every root particle is terminal: nothing to search
       continue;
@@ -297,7 +297,7 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
   return stats_.action;
 }
 
-void AbtPlanner::observe(int action, std::span<const double> o, const ParticleBelief&) {
+void AbtPlanner::update(int action, std::span<const double> o, const ParticleBelief&) {
   if (!options_.reuse_tree || !have_root_ || !tree_.expanded(0) || action < 0 ||
       action >= num_actions_) {
     have_root_ = false;
@@ -315,7 +315,7 @@ void AbtPlanner::observe(int action, std::span<const double> o, const ParticleBe
 
 void AbtPlanner::keep_subtree(int new_root) {
   // Every stored sequence passes through the old root, so none survives: the
-  // statistics stay, the particle lists empty (§5.4 step 3).
+  // statistics stay, the particle lists empty (docs/solvers.md §ABT.4 step 3).
   tree_search::reroot(tree_, spare_, new_root, num_actions_, queue_);
   histories_.clear();
 }

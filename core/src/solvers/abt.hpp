@@ -1,5 +1,5 @@
 // ABT, the Adaptive Belief Tree (Kurniawati & Yadav 2013) as in OPPT, without
-// model-change repair (solvers.md §5, decision 14).
+// model-change repair (docs/solvers.md §ABT, decision D14).
 #pragma once
 
 #include <cstdint>
@@ -16,10 +16,11 @@ namespace labecop {
 enum class AbtEstimator { max, mean };
 
 struct AbtOptions {
-  double c = 2.0;     // UCB1 constant (OPPT's default ucb(2.0); per problem, §1.6)
+  double c =
+      2.0;  // UCB1 constant (OPPT's default ucb(2.0); per problem, docs/solvers.md §Shared.10)
   int max_depth = 0;  // 0: default_max_depth(discount); relative to the current belief
   AbtEstimator estimator = AbtEstimator::max;
-  bool reuse_tree = true;  // keep the matched subtree across real steps (§5.4)
+  bool reuse_tree = true;  // keep the matched subtree across real steps (docs/solvers.md §ABT.4)
   DiscretiserConfig discretisation;
 };
 
@@ -27,11 +28,11 @@ class AbtPlanner final : public Planner {
  public:
   AbtPlanner(const Model& model, const AbtOptions& options, std::uint64_t seed);
 
-  // Root particles are the belief handed in (the SIR output, §5.4 step 4).
+  // Root particles are the belief handed in (the SIR output, docs/solvers.md §ABT.4 step 4).
   int plan(const ParticleBelief& belief, const Budget& budget, int steps_left) override;
   // Moves the root to the child of (action, discretised o), created if needed,
-  // keeping its subtree's statistics (§5.4).
-  void observe(int action, std::span<const double> o, const ParticleBelief& updated) override;
+  // keeping its subtree's statistics (docs/solvers.md §ABT.4).
+  void update(int action, std::span<const double> o, const ParticleBelief& updated) override;
   void reset() override;
   const PlanStats& last_stats() const override { return stats_; }
 

@@ -63,7 +63,7 @@ StepResult DespotPlanner::step_det(std::span<const double> s, int action, double
                                    std::span<double> s_next, std::span<double> o) {
   // step_det(s, a, φ): every random draw of the step comes from a generator
   // seeded by the bits of φ, so the same scenario at the same depth always
-  // takes the same outcome (solvers.md §6.2).
+  // takes the same outcome (docs/solvers.md §DESPOT.2).
   step_rng_.reseed(std::bit_cast<std::uint64_t>(phi_value));
   return model_.step(s, action, step_rng_, s_next, o);
 }
@@ -121,7 +121,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     return v;
   };
   first_action = lower_bound_action_;
-  // The run ends here: nothing more is earned (judgement call 1).
+  // The run ends here: nothing more is earned (docs/solvers.md §Shared.3, decision J1).
   if (depth >= steps_left_) return 0.0;
   // The streams are exhausted, or the policy has run long enough.
   if (depth >= options_.search_depth || steps >= options_.max_policy_sim_len)

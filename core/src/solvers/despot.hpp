@@ -1,5 +1,5 @@
 // AR-DESPOT (Somani et al. 2013; Ye et al. 2017) following the control flow of
-// the C++ code the paper ran (solvers.md §6, decision 15): K sampled scenarios
+// the C++ code the paper ran (docs/solvers.md §DESPOT, decision D15): K sampled scenarios
 // with a fresh table of uniforms per step, weighted and discounted bounds,
 // λ-regularisation with blocker pruning, WEU-guided trials.
 #pragma once

@@ -376,7 +376,7 @@ StepResult LabecopPlanner::step_episode(int action, double& self_logw) {
 void LabecopPlanner::back_up(int length, double leaf) {
   double value = leaf;
   const double gamma = model_.discount();
-  // Backup (spec §2.7): V_L = r_L + γ V_leaf; above it Bellman-max over the
+  // Backup (docs/solvers.md §LABECOP.5): V_L = r_L + γ V_leaf; above it Bellman-max over the
   // belief this episode extracted at the next depth, own sample included.
   for (int i = length; i >= 1; --i) {
     DepthScratch& at = depth_[static_cast<std::size_t>(i - 1)];

@@ -68,7 +68,7 @@ void PomcpPlanner::reset() {
 }
 
 double PomcpPlanner::leaf_value(std::span<const double> s, int a_prev, int depth) {
-  // Past the run's last step the run really ends: 0 (judgement-call decision 1).
+  // Past the run's last step the run really ends: 0 (docs/solvers.md §Shared.3, decision J1).
   if (depth > steps_left_) return 0.0;
   return leaf_(s, a_prev, depth, rng_);
 }
@@ -138,7 +138,8 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
   leaf_.set_max_depth(depth_limit_);
   if (!options_.reuse_tree || !have_root_) {
     tree_.clear();
-    tree_.add_block(tree_.add_node());  // the root, with all its action children (§4.3)
+    tree_.add_block(
+        tree_.add_node());  // the root, with all its action children (docs/solvers.md §POMCP.2)
     have_root_ = true;
   }
   sampler_.prepare(belief);
@@ -146,7 +147,7 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {
     const auto s = belief.state(sampler_.draw(rng_));
-    ++episodes;  // a terminal root sample still counts as an iteration (§1.2)
+    ++episodes;  // a terminal root sample still counts as an iteration (docs/solvers.md §Shared.1)
     if (model_.is_terminal(s)) {
       ++stats_.terminal_samples;
       continue;
@@ -165,9 +166,9 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
   return stats_.action;
 }
 
-void PomcpPlanner::observe(int action, std::span<const double> o, const ParticleBelief&) {
+void PomcpPlanner::update(int action, std::span<const double> o, const ParticleBelief&) {
   // The root particles of the next step are always the SIR belief handed to
-  // plan(); reuse keeps only the matched subtree's statistics (§4.3).
+  // plan(); reuse keeps only the matched subtree's statistics (docs/solvers.md §POMCP.4).
   if (!options_.reuse_tree || !have_root_ || action < 0 || action >= num_actions_) {
     have_root_ = false;
     return;

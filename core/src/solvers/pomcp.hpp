@@ -1,5 +1,5 @@
 // POMCP (Silver & Veness 2010) with discretised observation branches
-// (solvers.md §4, decision 13).
+// (docs/solvers.md §POMCP, decision D13).
 #pragma once
 
 #include <cstdint>
@@ -14,7 +14,7 @@
 namespace labecop {
 
 struct PomcpOptions {
-  double c = 1.0;           // UCB1 exploration constant (per problem, solvers.md §1.6)
+  double c = 1.0;           // UCB1 exploration constant (per problem, docs/solvers.md §Shared.10)
   int max_depth = 0;        // 0: default_max_depth(discount)
   bool reuse_tree = false;  // keep the matched subtree's statistics between real steps
   DiscretiserConfig discretisation;
@@ -25,7 +25,7 @@ class PomcpPlanner final : public Planner {
   PomcpPlanner(const Model& model, const PomcpOptions& options, std::uint64_t seed);
 
   int plan(const ParticleBelief& belief, const Budget& budget, int steps_left) override;
-  void observe(int action, std::span<const double> o, const ParticleBelief& updated) override;
+  void update(int action, std::span<const double> o, const ParticleBelief& updated) override;
   void reset() override;
   const PlanStats& last_stats() const override { return stats_; }
 

@@ -231,7 +231,7 @@ double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, in
         particle_pool_[static_cast<std::size_t>(h_particles_[static_cast<std::size_t>(hao)])];
     std::span<double> resampled(scratch_resampled_.data() + d * sd, sd);
     std::copy_n(set.states.begin() + static_cast<std::ptrdiff_t>(k * sd), sd, resampled.begin());
-    // Decision 8.11: the reward stored with the resampled pair.
+    // Decision D11 (docs/solvers.md §POMCPOW.4): the reward stored with the resampled pair.
     const double stored_reward = set.rewards[k];
     total = stored_reward + discount_ * simulate(hao, resampled, action, depth + 1);
   }
@@ -290,9 +290,9 @@ int PomcpowPlanner::plan(const ParticleBelief& belief, const Budget& budget, int
     simulate(0, s, -1, 1);
   }
 
-  // MaxQ over the visited root actions (judgement call 4), ties at random;
+  // MaxQ over the visited root actions (docs/solvers.md §POMCPOW.5, decision J4), ties at random;
   // when no simulation informed the choice (every root sample was terminal,
-  // or no budget), say so instead of failing (solvers.md §3.3).
+  // or no budget), say so instead of failing (docs/solvers.md §POMCPOW.5).
   const int first = h_first_action_[0];
   tree_search::choose_root_action(
       stats_, num_actions_, rng_,

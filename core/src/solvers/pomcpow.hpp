@@ -1,4 +1,4 @@
-// POMCPOW (Sunberg & Kochenderfer, ICAPS 2018) as specified in solvers.md §3:
+// POMCPOW (Sunberg & Kochenderfer, ICAPS 2018) as specified in docs/solvers.md §POMCPOW:
 // observation progressive widening over weighted particle collections, with
 // discrete actions (no action widening) and a fresh tree every planning step.
 #pragma once
@@ -18,7 +18,7 @@ struct PomcpowOptions {
   double alpha_o = 0.01;
   int max_depth = 0;  // 0: ceil(ln 0.01 / ln gamma)
   // After widening generated an observation that already has a child: keep
-  // that child (the paper, solvers.md §3.3), or draw a uniform element of
+  // that child (the paper, docs/solvers.md §POMCPOW.3), or draw a uniform element of
   // generated(ha) as POMCPOW.jl does. With informative discrete observations
   // the matched child weights its particles by Z twice (the observation was
   // already drawn from Z), i.e. by Z^2; the draw keeps B(h) unbiased.

@@ -63,7 +63,7 @@ class RandomArgmax {
 };
 
 // UCB1 score of an action with n visits, mean q, under a node with total
-// visits: +inf when unvisited (solvers.md §4.3), ln is the natural log.
+// visits: +inf when unvisited (docs/solvers.md §Shared.5), ln is the natural log.
 inline double ucb1(double q, std::int64_t n, double log_total, double c) {
   if (n == 0) return std::numeric_limits<double>::infinity();
   return q + c * std::sqrt(log_total / static_cast<double>(n));

@@ -11,7 +11,7 @@
 using namespace labecop;
 using namespace tree_testing;
 
-// Frozen Bellman samples (§5.3) on the two-stage problem with c = 0: the root
+// Frozen Bellman samples (docs/solvers.md §ABT.3) on the two-stage problem with c = 0: the root
 // tries both actions (action 0's first sample is 0: a new node, heuristic 0),
 // then always takes action 0; the second stage tries its actions in a random
 // order (rewards 1 and 0) and then keeps action 0. Each root sample is

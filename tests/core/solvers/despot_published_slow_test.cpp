@@ -37,7 +37,7 @@ Summary run_many(const Model& m, std::int64_t trials, int runs) {
 
 }  // namespace
 
-// Published (Ye et al., JAIR 2017, from memory in scenarios.md §5.2): about 20.9.
+// Published (Ye et al., JAIR 2017, from memory in docs/scenarios.md §DespotCode): about 20.9.
 TEST(DespotPublished, RockSample7x8) {
   RockSample m;
   const Summary s = run_many(m, 100, 20);

@@ -239,7 +239,7 @@ TEST(Despot, TagCheapBudget) {
 }
 
 TEST(Despot, BeatsTheBestOpenLoopPolicyOnLightDark1D) {
-  LightDark1D m;  // upper bound 100, lower bound "declare now" (scenarios.md §2.2)
+  LightDark1D m;  // upper bound 100, lower bound "declare now" (docs/scenarios.md §LightDark.2)
   const double open_loop = 35.595;  // pomcpow_test derives it: +10 x9, -10 x6, declare
   const Summary s = run_many(m, options(500, 10), 300, 100);
   std::printf("DESPOT LightDark1D K=500 D=10, 300 trials/step: %.2f +- %.2f over 100 runs\n",

@@ -50,9 +50,9 @@ inline void expect_beats_every_open_loop_policy(int runs) {
   // every state of b0 (-30..30) at -60, six moves of +10 bring it to 0, then
   // declare: -(1 - γ^15)/(1 - γ) + 100·γ^15 = 35.6. Fewer moves leave the
   // position uncertain and a wrong declaration costs 200 against +100. The
-  // spec's prototype measured 47.0 ± 4.6 at this budget (100 runs). We require
-  // a mean above 40 over these fixed seeds: the open-loop value plus a margin
-  // of 4.4, so a LABECOP that stops using the light's observations fails.
+  // prototype of docs/solvers.md §Decisions (P1) measured 47.0 ± 4.6 at this budget (100 runs). We
+  // require a mean above 40 over these fixed seeds: the open-loop value plus a margin of 4.4, so a
+  // LABECOP that stops using the light's observations fails.
   const double g15 = std::pow(0.95, 15);
   const double open_loop = -(1 - g15) / 0.05 + 100 * g15;
   EXPECT_NEAR(open_loop, 35.6, 0.05);

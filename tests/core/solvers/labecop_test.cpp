@@ -20,7 +20,7 @@ ParticleBelief sample_belief(const Model& m, std::size_t n, std::uint64_t seed) 
 
 // Depth-counting chain: the state is the step index t, terminal at t = 3;
 // rewards r(t, a) from a table; the observation is uninformative, so every
-// weight is 1 and LABECOP is open-loop UCT over action sequences (spec §2.13).
+// weight is 1 and LABECOP is open-loop UCT over action sequences (docs/solvers.md §LABECOP.9).
 class Chain final : public Model {
  public:
   static constexpr double kReward[3][2] = {{1.0, 0.0}, {0.0, 2.0}, {0.5, -1.0}};
@@ -69,9 +69,9 @@ TEST(LabecopUcb, PicksTheLargestUpperBound) {
     EXPECT_FALSE(choice.unvisited);
   }
   EXPECT_EQ(select_action(st, 3.5, rng, ties).action, 1);
-  // An entry that ends at this belief counts in W(b) and N+ (decision 8.4):
-  // W̃ = W(b,a)/W(b)·N+ = wsum here, but ln N+ grows: 5 + 3·sqrt(ln4/2) = 7.50 <
-  // 4 + 3·sqrt(ln 4) = 7.53.
+  // An entry that ends at this belief counts in W(b) and N+ (decision D4, docs/solvers.md
+  // §LABECOP.4): W̃ = W(b,a)/W(b)·N+ = wsum here, but ln N+ grows: 5 + 3·sqrt(ln4/2) = 7.50 < 4 +
+  // 3·sqrt(ln 4) = 7.53.
   st.wtot = 4.0;
   st.nplus = 4;
   EXPECT_EQ(select_action(st, 3.0, rng, ties).action, 1);
@@ -278,7 +278,7 @@ TEST(LabecopTrie, InvariantsHoldAfterManyEpisodes) {
 }
 
 namespace {
-// Brute force (spec §2.13): filter all stored episodes by the action prefix and
+// Brute force (docs/solvers.md §LABECOP.9): filter all stored episodes by the action prefix and
 // multiply the likelihoods of the given observations from scratch.
 std::map<std::uint32_t, double> brute_force_extract(LabecopPlanner& p, const Model& m,
                                                     const std::vector<int>& acts,
@@ -318,7 +318,8 @@ TEST(LabecopExtraction, EqualsBruteForceReweighting) {
       std::vector<int> prefix(acts.begin(), acts.begin() + static_cast<std::ptrdiff_t>(depth));
       for (double base : {0.0, 7.3, 500.0}) {
         std::vector<double> obs;
-        for (std::size_t i = 0; i < depth; ++i) obs.push_back(sts[i + 1] + base + 0.1 * static_cast<double>(i));
+        for (std::size_t i = 0; i < depth; ++i)
+          obs.push_back(sts[i + 1] + base + 0.1 * static_cast<double>(i));
         const auto trie = p.extract(prefix, obs);
         const auto brute = brute_force_extract(p, m, prefix, obs);
         ASSERT_EQ(trie.size(), brute.size());

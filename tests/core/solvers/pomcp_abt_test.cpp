@@ -1,6 +1,6 @@
 // What POMCP and ABT share, checked on both through GoogleTest typed tests:
 // UCB1 at the root, the depth cap, the fallback action, tree reuse through
-// observe(), Tiger decisions and LightDark1D runs. What differs (POMCP's mean
+// update(), Tiger decisions and LightDark1D runs. What differs (POMCP's mean
 // returns, ABT's frozen Bellman samples) is in pomcp_test.cpp and abt_test.cpp.
 // TreeSolver holds the exact checks, TreeSolverRuns the statistical ones
 // (ctest label "statistical", see tests/core/solvers/CMakeLists.txt).
@@ -137,7 +137,7 @@ TYPED_TEST(TreeSolver, FirstActionTriedVariesWithTheSeed) {
   for (int a = 0; a < 3; ++a) EXPECT_GE(first[a], 10) << a;  // ~20 each expected
 }
 
-// Judgement-call decision 1 on a chain (reward 1, heuristic 5, discount 0.5):
+// Decision J1 (docs/solvers.md §Shared.3) on a chain (reward 1, heuristic 5, discount 0.5):
 // episode 1 ends at a new node at depth 2 (1 + 0.5 * 5 = 3.5); episodes 2 and
 // 3 reach depth 3 > max_depth = 2, where the leaf is the heuristic when the
 // run goes on (1 + 0.5 * (1 + 0.5 * 5) = 2.75) and 0 when the run ends there
@@ -221,7 +221,7 @@ TYPED_TEST(TreeSolver, SameSeedAndBudgetGiveIdenticalRuns) {
   }
 }
 
-// observe() moves the root to the child of (executed action, discretised
+// update() moves the root to the child of (executed action, discretised
 // observation) and keeps its statistics: the new root starts with the visits
 // the old search gave it. An observation no search produced starts afresh.
 // (reuse_tree is on by default for ABT, off for POMCP.)
@@ -233,7 +233,7 @@ TYPED_TEST(TreeSolver, ObserveReusesTheMatchedSubtree) {
   for (double o : {Tiger::kHearLeft, 7.0}) {
     auto planner = make<TypeParam>(m, p, 9);
     planner->plan(b0, {0.0, 3000}, 10);
-    planner->observe(Tiger::kListen, std::span<const double>(&o, 1), b1);
+    planner->update(Tiger::kListen, std::span<const double>(&o, 1), b1);
     planner->plan(b1, {0.0, 1000}, 9);
     if (o == Tiger::kHearLeft) {
       EXPECT_GT(root_visits(*planner), 1000 + 100);  // ~1/2 of the old listen visits
@@ -254,7 +254,7 @@ TYPED_TEST(TreeSolver, WithoutReuseEveryStepStartsAfresh) {
   auto planner = make<TypeParam>(m, p, 9);
   planner->plan(b0, {0.0, 3000}, 10);
   const double o = Tiger::kHearLeft;
-  planner->observe(Tiger::kListen, std::span<const double>(&o, 1), b1);
+  planner->update(Tiger::kListen, std::span<const double>(&o, 1), b1);
   planner->plan(b1, {0.0, 1000}, 9);
   EXPECT_EQ(root_visits(*planner), 1000);
 }

@@ -1,4 +1,4 @@
-// POMCP on RockSample(7,8), the DESPOT variant (scenarios.md §5.1): default
+// POMCP on RockSample(7,8), the DESPOT variant (docs/scenarios.md §RockSample): default
 // scenario parameters (leaf = uniformly random rollouts), grid bins of width 1,
 // 40 seeded runs at 5000 episodes per step.
 //

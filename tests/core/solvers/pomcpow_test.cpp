@@ -227,7 +227,7 @@ ParticleBelief tiger_belief(int left, int right) {
 }
 
 // The particles of B(h) after LISTEN from the uniform belief. Keeping the
-// matched child in the repeat case (the paper, solvers.md §3.3) weights each
+// matched child in the repeat case (the paper, docs/solvers.md §POMCPOW.3) weights each
 // particle by Z although its observation was already drawn from Z: the child
 // of HEAR-LEFT holds TIGER-LEFT with weight 0.85^2 / (0.85^2 + 0.15^2) =
 // 0.9698 instead of the posterior 0.85. Drawing from generated(ha) instead

@@ -1,5 +1,5 @@
 // LABECOP: Lazy Belief Extraction for Continuous Observation POMDPs
-// (Hoerger & Kurniawati, ICRA 2021; solvers.md §2).
+// (Hoerger & Kurniawati, ICRA 2021; docs/solvers.md §LABECOP).
 //
 // No belief tree: every sampled episode is stored in an action-prefix trie. The
 // episodes under a trie node are exactly H(b_d) for the node's action prefix;
@@ -50,12 +50,12 @@ struct ActionChoice {
   bool unvisited = false;
 };
 
-// LABECOP's Algorithm 3, the modified UCB1 (spec §2.6). `ties` is scratch.
+// LABECOP's Algorithm 3, the modified UCB1 (docs/solvers.md §LABECOP.4). `ties` is scratch.
 ActionChoice select_action(const BeliefStats& stats, double c, Rng& rng, std::vector<int>& ties);
 
-// Q̂⁺ maximum of LABECOP's Bellman-max backup (spec §2.7): folds the new episode's own
-// sample (log-weight `self_logw`, value `self_value`, action `self_action`) into
-// `stats` and returns max over actions with weight of Ssum / Wsum.
+// Q̂⁺ maximum of LABECOP's Bellman-max backup (docs/solvers.md §LABECOP.5): folds the new episode's
+// own sample (log-weight `self_logw`, value `self_value`, action `self_action`) into `stats` and
+// returns max over actions with weight of Ssum / Wsum.
 double backed_up_max(const BeliefStats& stats, int self_action, double self_logw,
                      double self_value);
 
@@ -76,7 +76,7 @@ class LabecopPlanner final : public Planner {
   void sample_episode();
   std::size_t num_episodes() const { return episode_log_w0_.size(); }
   std::size_t num_nodes() const { return num_nodes_; }
-  // Empty if the trie invariants of spec §2.3 hold, else what is broken.
+  // Empty if the trie invariants of docs/solvers.md §LABECOP.2 hold, else what is broken.
   std::string check_invariants() const;
   // Log-weights of the belief at the end of the action/observation sequence
   // (depth actions.size() + 1), extracted through the trie: (episode, logw)
@@ -101,7 +101,7 @@ class LabecopPlanner final : public Planner {
     std::vector<std::uint32_t> episode;
     std::vector<std::int32_t> child;  // node index per action, -1 if absent
     // Cached Gaussian observation prediction of each entry's state under the
-    // action that produced it (spec §2.11), stored per entry so that
+    // action that produced it (docs/solvers.md §LABECOP.9), stored per entry so that
     // extraction reads it sequentially: obs_dim means, obs_dim 1/std, and
     // -Σ ln std - d/2·ln 2π.
     std::vector<double> pred;
