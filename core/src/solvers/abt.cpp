@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "labecop/error.hpp"
+#include "solver_info.hpp"
 
 namespace labecop {
 
@@ -345,17 +346,11 @@ const ParamBinder<AbtOptions>& abt_params() {
 }  // namespace
 
 SolverInfo abt_solver_info() {
-  SolverInfo info;
-  info.name = "abt";
-  info.doc =
+  return make_solver_info<AbtPlanner>(
+      "abt",
       "ABT (Kurniawati & Yadav 2013; OPPT's version): stored histories, UCB1 with an untried-"
-      "action queue, frozen Bellman backups, tree reused across steps";
-  info.params = abt_params().table();
-  info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    return std::unique_ptr<Planner>(
-        std::make_unique<AbtPlanner>(model, abt_params().options(p), seed));
-  };
-  return info;
+      "action queue, frozen Bellman backups, tree reused across steps",
+      abt_params);
 }
 
 }  // namespace labecop

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "labecop/error.hpp"
+#include "solver_info.hpp"
 
 namespace labecop {
 
@@ -542,17 +543,11 @@ const ParamBinder<DespotOptions>& despot_params() {
 }  // namespace
 
 SolverInfo despot_solver_info() {
-  SolverInfo info;
-  info.name = "despot";
-  info.doc =
+  return make_solver_info<DespotPlanner>(
+      "despot",
       "AR-DESPOT as in the C++ code (Ye et al. 2017): K scenarios, weighted discounted bounds, "
-      "lambda regularisation, WEU trials; observations branch by the discretiser";
-  info.params = despot_params().table();
-  info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    return std::unique_ptr<Planner>(
-        std::make_unique<DespotPlanner>(model, despot_params().options(p), seed));
-  };
-  return info;
+      "lambda regularisation, WEU trials; observations branch by the discretiser",
+      despot_params);
 }
 
 }  // namespace labecop

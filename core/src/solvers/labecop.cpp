@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "labecop/error.hpp"
+#include "solver_info.hpp"
 
 namespace labecop {
 
@@ -575,15 +576,10 @@ const ParamBinder<LabecopOptions>& labecop_params() {
 }  // namespace
 
 SolverInfo labecop_solver_info() {
-  SolverInfo info;
-  info.name = "labecop";
-  info.doc = "LABECOP: lazy belief extraction over stored episodes, no observation discretisation";
-  info.params = labecop_params().table();
-  info.create = [](const Model& model, const Params& p,
-                   std::uint64_t seed) -> std::unique_ptr<Planner> {
-    return std::make_unique<LabecopPlanner>(model, labecop_params().options(p), seed);
-  };
-  return info;
+  return make_solver_info<LabecopPlanner>(
+      "labecop",
+      "LABECOP: lazy belief extraction over stored episodes, no observation discretisation",
+      labecop_params);
 }
 
 }  // namespace labecop

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "labecop/error.hpp"
+#include "solver_info.hpp"
 
 namespace labecop {
 
@@ -207,17 +208,11 @@ const ParamBinder<PomcpOptions>& pomcp_params() {
 }  // namespace
 
 SolverInfo pomcp_solver_info() {
-  SolverInfo info;
-  info.name = "pomcp";
-  info.doc =
+  return make_solver_info<PomcpPlanner>(
+      "pomcp",
       "POMCP (Silver & Veness 2010): UCB1 tree search over histories with discretised "
-      "observation branches";
-  info.params = pomcp_params().table();
-  info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    return std::unique_ptr<Planner>(
-        std::make_unique<PomcpPlanner>(model, pomcp_params().options(p), seed));
-  };
-  return info;
+      "observation branches",
+      pomcp_params);
 }
 
 }  // namespace labecop

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "labecop/error.hpp"
+#include "solver_info.hpp"
 #include "tree_search_util.hpp"
 
 namespace labecop {
@@ -349,17 +350,11 @@ const ParamBinder<PomcpowOptions>& pomcpow_params() {
 }  // namespace
 
 SolverInfo pomcpow_solver_info() {
-  SolverInfo info;
-  info.name = "pomcpow";
-  info.doc =
+  return make_solver_info<PomcpowPlanner>(
+      "pomcpow",
       "POMCPOW: observation progressive widening over weighted particle collections "
-      "(Sunberg & Kochenderfer 2018); discrete actions, no action widening";
-  info.params = pomcpow_params().table();
-  info.create = [](const Model& model, const Params& p, std::uint64_t seed) {
-    return std::unique_ptr<Planner>(
-        std::make_unique<PomcpowPlanner>(model, pomcpow_params().options(p), seed));
-  };
-  return info;
+      "(Sunberg & Kochenderfer 2018); discrete actions, no action widening",
+      pomcpow_params);
 }
 
 }  // namespace labecop
