@@ -204,7 +204,7 @@ typedef struct lbc_model_info {
   int obs_dim;
   int num_actions;
   double discount;
-  int max_steps;     /* the problem's default episode length */
+  int max_steps;     /* the problem's default run length (steps) */
   int has_heuristic; /* 1 when the model provides a leaf heuristic */
 } lbc_model_info;
 
@@ -270,7 +270,7 @@ LBC_API int lbc_planner_create(lbc_planner** out, const lbc_model* model, const 
 /* Nullable: planner. */
 LBC_API void lbc_planner_free(lbc_planner* planner);
 
-/* Starts a new episode: forgets the search, and sets the belief to
+/* Starts a new run: forgets the search, and sets the belief to
    n_particles samples of the initial belief b0.
    Errors: LBC_EINVAL (NULL, n_particles 0), LBC_EMODEL. */
 LBC_API int lbc_planner_reset(lbc_planner* planner, size_t n_particles);
@@ -288,7 +288,7 @@ typedef struct lbc_budget {
   double time_s;        /* wall-clock seconds; 0 = no time limit */
   int64_t episodes;     /* episodes (simulations); 0 = no episode limit. Episode
                            budgets are exactly reproducible. */
-  int steps_left;       /* steps the episode has left; 0 = the model's
+  int steps_left;       /* steps the run has left; 0 = the model's
                            max_steps minus the steps since lbc_planner_reset */
 } lbc_budget;
 

@@ -1,4 +1,4 @@
-// The acting side of a POMDP episode: a planner and the belief it plans on,
+// The acting side of a POMDP run: a planner and the belief it plans on,
 // kept up to date by the SIR filter after every action and observation. The
 // simulator and the C ABI's lbc_planner both act through one Agent, so a run
 // of the experiment runner and a caller driving the ABI with the same seed
@@ -32,7 +32,7 @@ class Agent {
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
 
-  // Starts an episode: resets the planner and draws `particles` samples of the
+  // Starts a run: resets the planner and draws `particles` samples of the
   // initial belief. The filter's stream continues; it is not reseeded.
   void reset(std::size_t particles);
 
