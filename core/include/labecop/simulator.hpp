@@ -63,7 +63,7 @@ struct RunSeeds {
   }
 };
 
-// Runs one run of `model` with `planner` (created with RunSeeds::planner).
+// Simulates one run of `model` with `planner` (created with RunSeeds::planner).
 // Model errors inside the run are caught and reported in the result.
 RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& options,
                        std::uint64_t run_seed);
