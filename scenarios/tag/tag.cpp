@@ -20,6 +20,104 @@ constexpr const char* kMap[kHeight] = {"#####...##", "#####...##", "#####...##",
 constexpr int kDx[4] = {0, 1, 0, -1};  // NORTH = +y, EAST = +x, SOUTH, WEST
 constexpr int kDy[4] = {1, 0, -1, 0};
 
+// Breadth-first search from every floor cell: the shortest path lengths, per from * n + to.
+std::vector<int> shortest_distances(const Tag& tag) {
+  const int n = tag.num_cells();
+  std::vector<int> dist(static_cast<std::size_t>(n * n), -1);
+  for (int from = 0; from < n; ++from) {
+    std::deque<int> queue{from};
+    dist[static_cast<std::size_t>(from * n + from)] = 0;
+    while (!queue.empty()) {
+      const int c = queue.front();
+      queue.pop_front();
+      for (int d = 0; d < 4; ++d) {
+        const int next = tag.cell_index(tag.cell(c).first + kDx[d], tag.cell(c).second + kDy[d]);
+        auto& dn = dist[static_cast<std::size_t>(from * n + std::max(next, 0))];
+        if (next >= 0 && dn < 0) {
+          dn = dist[static_cast<std::size_t>(from * n + c)] + 1;
+          queue.push_back(next);
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+// The opponent moves away from the robot's current cell, one axis at a
+// time; a move off the floor becomes staying put (BaseTag::OppTransitionDistribution).
+std::vector<Tag::Move> opponent_moves_from(const Tag& tag, int rob, int opp) {
+  const auto [rx, ry] = tag.cell(rob);
+  const auto [ox, oy] = tag.cell(opp);
+  std::vector<Tag::Move> out;
+  auto add = [&](int x, int y, double p) {
+    int c = tag.cell_index(x, y);
+    if (c < 0) c = opp;
+    for (Tag::Move& m : out)
+      if (m.cell == c) {
+        m.p += p;
+        return;
+      }
+    out.push_back({c, p});
+  };
+  if (ox == rx) {
+    add(ox + 1, oy, 0.2);
+    add(ox - 1, oy, 0.2);
+  } else {
+    add(ox + (ox > rx ? 1 : -1), oy, 0.4);
+  }
+  if (oy == ry) {
+    add(ox, oy + 1, 0.2);
+    add(ox, oy - 1, 0.2);
+  } else {
+    add(ox, oy + (oy > ry ? 1 : -1), 0.4);
+  }
+  add(ox, oy, 0.2);
+  std::sort(out.begin(), out.end(),
+            [](const Tag::Move& a, const Tag::Move& b) { return a.cell < b.cell; });
+  return out;
+}
+
+// Value iteration on the fully observable problem, for the MODE-MDP policy.
+void solve_mdp(const Tag& tag, const std::vector<std::vector<Tag::Move>>& move_table,
+               double discount, std::vector<double>& value, std::vector<int>& action) {
+  const int n = tag.num_cells();
+  const double g = discount;
+  value.assign(static_cast<std::size_t>(n * n), 0.0);
+  action.assign(static_cast<std::size_t>(n * n), 0);
+  std::vector<double> next(value.size());
+  for (int iter = 0; iter < 100000; ++iter) {
+    double change = 0.0;
+    for (int rob = 0; rob < n; ++rob)
+      for (int opp = 0; opp < n; ++opp) {
+        const auto& moves = move_table[static_cast<std::size_t>(rob * n + opp)];
+        double best = kNegInf;
+        int best_action = 0;
+        for (int a = 0; a < 5; ++a) {
+          double q;
+          if (a == Tag::kTag && rob == opp) {
+            q = kTagReward;
+          } else {
+            const int r2 = tag.next_robot_cell(rob, a);
+            double future = 0.0;
+            for (const Tag::Move& m : moves)
+              future += m.p * value[static_cast<std::size_t>(r2 * n + m.cell)];
+            q = (a == Tag::kTag ? -kTagReward : -1.0) + g * future;
+          }
+          if (q > best) {
+            best = q;
+            best_action = a;
+          }
+        }
+        const auto i = static_cast<std::size_t>(rob * n + opp);
+        change = std::max(change, std::abs(best - value[i]));
+        next[i] = best;
+        action[i] = best_action;
+      }
+    value.swap(next);
+    if (change < 1e-12) break;
+  }
+}
+
 }  // namespace
 
 Tag::Tag(const TagConfig& config) : config_(config) {
@@ -32,97 +130,12 @@ Tag::Tag(const TagConfig& config) : config_(config) {
       }
   const int n = num_cells();
   auto tables = std::make_shared<Tables>();
-
-  tables->dist.assign(static_cast<std::size_t>(n * n), -1);
-  for (int from = 0; from < n; ++from) {
-    std::deque<int> queue{from};
-    tables->dist[static_cast<std::size_t>(from * n + from)] = 0;
-    while (!queue.empty()) {
-      const int c = queue.front();
-      queue.pop_front();
-      for (int d = 0; d < 4; ++d) {
-        const int next = cell_index(cells_[static_cast<std::size_t>(c)].first + kDx[d],
-                                    cells_[static_cast<std::size_t>(c)].second + kDy[d]);
-        auto& dn = tables->dist[static_cast<std::size_t>(from * n + std::max(next, 0))];
-        if (next >= 0 && dn < 0) {
-          dn = tables->dist[static_cast<std::size_t>(from * n + c)] + 1;
-          queue.push_back(next);
-        }
-      }
-    }
-  }
-
-  // The opponent moves away from the robot's current cell, one axis at a
-  // time; a move off the floor becomes staying put (BaseTag::OppTransitionDistribution).
+  tables->dist = shortest_distances(*this);
   tables->moves.resize(static_cast<std::size_t>(n * n));
   for (int rob = 0; rob < n; ++rob)
-    for (int opp = 0; opp < n; ++opp) {
-      const auto [rx, ry] = cells_[static_cast<std::size_t>(rob)];
-      const auto [ox, oy] = cells_[static_cast<std::size_t>(opp)];
-      std::vector<Move>& out = tables->moves[static_cast<std::size_t>(rob * n + opp)];
-      auto add = [&](int x, int y, double p) {
-        int c = cell_index(x, y);
-        if (c < 0) c = opp;
-        for (Move& m : out)
-          if (m.cell == c) {
-            m.p += p;
-            return;
-          }
-        out.push_back({c, p});
-      };
-      if (ox == rx) {
-        add(ox + 1, oy, 0.2);
-        add(ox - 1, oy, 0.2);
-      } else {
-        add(ox + (ox > rx ? 1 : -1), oy, 0.4);
-      }
-      if (oy == ry) {
-        add(ox, oy + 1, 0.2);
-        add(ox, oy - 1, 0.2);
-      } else {
-        add(ox, oy + (oy > ry ? 1 : -1), 0.4);
-      }
-      add(ox, oy, 0.2);
-      std::sort(out.begin(), out.end(),
-                [](const Move& a, const Move& b) { return a.cell < b.cell; });
-    }
-
-  // Value iteration on the fully observable problem, for the MODE-MDP policy.
-  const double g = config.discount;
-  tables->value.assign(static_cast<std::size_t>(n * n), 0.0);
-  tables->action.assign(static_cast<std::size_t>(n * n), 0);
-  std::vector<double> next(tables->value.size());
-  for (int iter = 0; iter < 100000; ++iter) {
-    double change = 0.0;
-    for (int rob = 0; rob < n; ++rob)
-      for (int opp = 0; opp < n; ++opp) {
-        const auto& moves = tables->moves[static_cast<std::size_t>(rob * n + opp)];
-        double best = kNegInf;
-        int best_action = 0;
-        for (int a = 0; a < 5; ++a) {
-          double q;
-          if (a == kTag && rob == opp) {
-            q = kTagReward;
-          } else {
-            const int r2 = next_robot_cell(rob, a);
-            double future = 0.0;
-            for (const Move& m : moves)
-              future += m.p * tables->value[static_cast<std::size_t>(r2 * n + m.cell)];
-            q = (a == kTag ? -kTagReward : -1.0) + g * future;
-          }
-          if (q > best) {
-            best = q;
-            best_action = a;
-          }
-        }
-        const auto i = static_cast<std::size_t>(rob * n + opp);
-        change = std::max(change, std::abs(best - tables->value[i]));
-        next[i] = best;
-        tables->action[i] = best_action;
-      }
-    tables->value.swap(next);
-    if (change < 1e-12) break;
-  }
+    for (int opp = 0; opp < n; ++opp)
+      tables->moves[static_cast<std::size_t>(rob * n + opp)] = opponent_moves_from(*this, rob, opp);
+  solve_mdp(*this, tables->moves, config.discount, tables->value, tables->action);
   tables_ = std::move(tables);
   mode_scratch_.assign(static_cast<std::size_t>(n * n), 0.0);
 }
