@@ -35,56 +35,43 @@ const std::vector<Layout>& published_layouts() {
 
 std::uint64_t mask_of(std::span<const double> s) { return static_cast<std::uint64_t>(s[2]); }
 
-}  // namespace
-
-RockSample::RockSample(const RockSampleConfig& config) : config_(config) {
-  if (config.size < 2 || config.rocks < 1 || config.rocks > config.size * config.size)
-    throw Error(ErrorCode::config, "rock_sample: need size >= 2 and 1 <= rocks <= size^2");
-  if (config.rocks > 20)
-    throw Error(ErrorCode::config, "rock_sample: at most 20 rocks (the MDP bound is a full table)");
+// As DESPOT's InitGeneral: rocks on distinct cells drawn from the layout seed.
+std::vector<std::pair<int, int>> random_rock_positions(const RockSampleConfig& config) {
   const auto n = static_cast<std::size_t>(config.size);
-  grid_.assign(n * n, -1);
-  bool published = false;
-  for (const Layout& l : published_layouts())
-    if (l.size == config.size && l.rocks == config.rocks) {
-      start_ = l.start;
-      rock_pos_ = l.rocks_at;
-      published = true;
-    }
-  if (!published) {
-    // As DESPOT's InitGeneral: start on the west edge, rocks on distinct cells.
-    start_ = {0, config.size / 2};
-    Rng rng(config.layout_seed);
-    while (static_cast<int>(rock_pos_.size()) < config.rocks) {
-      const int x = static_cast<int>(rng.below(n)), y = static_cast<int>(rng.below(n));
-      if (std::find(rock_pos_.begin(), rock_pos_.end(), std::make_pair(x, y)) == rock_pos_.end())
-        rock_pos_.emplace_back(x, y);
-    }
+  std::vector<std::pair<int, int>> rock_pos;
+  Rng rng(config.layout_seed);
+  while (static_cast<int>(rock_pos.size()) < config.rocks) {
+    const int x = static_cast<int>(rng.below(n)), y = static_cast<int>(rng.below(n));
+    if (std::find(rock_pos.begin(), rock_pos.end(), std::make_pair(x, y)) == rock_pos.end())
+      rock_pos.emplace_back(x, y);
   }
-  for (std::size_t i = 0; i < rock_pos_.size(); ++i)
-    grid_[static_cast<std::size_t>(rock_pos_[i].second) * n +
-          static_cast<std::size_t>(rock_pos_[i].first)] = static_cast<int>(i);
+  return rock_pos;
+}
 
-  efficiency_.resize(n * n * static_cast<std::size_t>(config.rocks));
+// The sensor's chance of a correct reading, per (cell, rock).
+std::vector<double> sensor_efficiency(const RockSampleConfig& config,
+                                      const std::vector<std::pair<int, int>>& rock_pos) {
+  const auto n = static_cast<std::size_t>(config.size);
+  std::vector<double> efficiency(n * n * static_cast<std::size_t>(config.rocks));
   for (int y = 0; y < config.size; ++y)
     for (int x = 0; x < config.size; ++x)
       for (int r = 0; r < config.rocks; ++r) {
-        const auto [rx, ry] = rock_pos_[static_cast<std::size_t>(r)];
+        const auto [rx, ry] = rock_pos[static_cast<std::size_t>(r)];
         const double d = std::hypot(static_cast<double>(x - rx), static_cast<double>(y - ry));
-        efficiency_[(static_cast<std::size_t>(y * config.size + x)) *
-                        static_cast<std::size_t>(config.rocks) +
-                    static_cast<std::size_t>(r)] =
+        efficiency[(static_cast<std::size_t>(y * config.size + x)) *
+                       static_cast<std::size_t>(config.rocks) +
+                   static_cast<std::size_t>(r)] =
             0.5 * (1.0 + std::pow(2.0, -d / config.half_efficiency_distance));
       }
-  east_value_.resize(n);
-  for (int x = 0; x < config.size; ++x)
-    east_value_[static_cast<std::size_t>(x)] =
-        10.0 * std::pow(config.discount, config.size - 1 - x);
+  return efficiency;
+}
 
-  // Value iteration on the fully observable problem (moves and SAMPLE; CHECK
-  // changes nothing there). Starting from 0, which is below V* (going EAST is
-  // always worth > 0), the k-th iterate is the best k-step return; every
-  // optimal path is finite, so the iteration reaches V* exactly.
+// Value iteration on the fully observable problem (moves and SAMPLE; CHECK
+// changes nothing there). Starting from 0, which is below V* (going EAST is
+// always worth > 0), the k-th iterate is the best k-step return; every
+// optimal path is finite, so the iteration reaches V* exactly.
+std::vector<double> solve_mdp(const RockSampleConfig& config, const std::vector<int>& grid) {
+  const auto n = static_cast<std::size_t>(config.size);
   const std::size_t masks = std::size_t{1} << config.rocks;
   const std::size_t cells = n * n;
   std::vector<double> value(cells * masks, 0.0), next(value.size(), 0.0);
@@ -95,7 +82,7 @@ RockSample::RockSample(const RockSampleConfig& config) : config_(config) {
     for (int y = 0; y < size; ++y)
       for (int x = 0; x < size; ++x) {
         const std::size_t cell = static_cast<std::size_t>(y * size + x);
-        const int rock = grid_[cell];
+        const int rock = grid[cell];
         for (std::size_t m = 0; m < masks; ++m) {
           auto v = [&](int cx, int cy, std::size_t mm) {
             return value[(static_cast<std::size_t>(cy * size + cx) << config.rocks) | mm];
@@ -120,7 +107,40 @@ RockSample::RockSample(const RockSampleConfig& config) : config_(config) {
     value.swap(next);
     if (change < 1e-12) break;
   }
-  mdp_value_ = std::make_shared<const std::vector<double>>(std::move(value));
+  return value;
+}
+
+}  // namespace
+
+RockSample::RockSample(const RockSampleConfig& config) : config_(config) {
+  if (config.size < 2 || config.rocks < 1 || config.rocks > config.size * config.size)
+    throw Error(ErrorCode::config, "rock_sample: need size >= 2 and 1 <= rocks <= size^2");
+  if (config.rocks > 20)
+    throw Error(ErrorCode::config, "rock_sample: at most 20 rocks (the MDP bound is a full table)");
+  const auto n = static_cast<std::size_t>(config.size);
+  grid_.assign(n * n, -1);
+  bool published = false;
+  for (const Layout& l : published_layouts())
+    if (l.size == config.size && l.rocks == config.rocks) {
+      start_ = l.start;
+      rock_pos_ = l.rocks_at;
+      published = true;
+    }
+  if (!published) {
+    // As DESPOT's InitGeneral: start on the west edge.
+    start_ = {0, config.size / 2};
+    rock_pos_ = random_rock_positions(config);
+  }
+  for (std::size_t i = 0; i < rock_pos_.size(); ++i)
+    grid_[static_cast<std::size_t>(rock_pos_[i].second) * n +
+          static_cast<std::size_t>(rock_pos_[i].first)] = static_cast<int>(i);
+
+  efficiency_ = sensor_efficiency(config, rock_pos_);
+  east_value_.resize(n);
+  for (int x = 0; x < config.size; ++x)
+    east_value_[static_cast<std::size_t>(x)] =
+        10.0 * std::pow(config.discount, config.size - 1 - x);
+  mdp_value_ = std::make_shared<const std::vector<double>>(solve_mdp(config, grid_));
 }
 
 std::string RockSample::action_name(int action) const {
