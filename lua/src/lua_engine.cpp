@@ -282,26 +282,16 @@ void set_param(lua_State* L, int params, const char* key, std::size_t length,
   lua_pop(L, 1);
 }
 
-int setup_body(lua_State* L) {
-  const auto* params = static_cast<const Params*>(context_of(L).payload);
-  const luaL_Reg libraries[] = {{LUA_GNAME, luaopen_base},
-                                {LUA_MATHLIBNAME, luaopen_math},
-                                {LUA_STRLIBNAME, luaopen_string},
-                                {LUA_TABLIBNAME, luaopen_table},
-                                {LUA_UTF8LIBNAME, luaopen_utf8}};
-  for (const auto& lib : libraries) {
-    luaL_requiref(L, lib.name, lib.func, 1);
-    lua_pop(L, 1);
-  }
-  lua_pushglobaltable(L);
-  const int globals = lua_gettop(L);
+constexpr const char* kNoCode = " (the model is the script's own text)";
+constexpr const char* kNoSystem = " (no file, process or system access)";
 
-  const char* no_code = " (the model is the script's own text)";
+// The base functions that load code, print or reach outside, replaced by ones that raise.
+void block_unsafe_globals(lua_State* L, int globals) {
   const char* no_output = " (the library never prints; return values or raise error(...))";
-  set_blocked_function(L, globals, "load", "load", no_code);
-  set_blocked_function(L, globals, "loadfile", "loadfile", no_code);
-  set_blocked_function(L, globals, "dofile", "dofile", no_code);
-  set_blocked_function(L, globals, "loadstring", "loadstring", no_code);
+  set_blocked_function(L, globals, "load", "load", kNoCode);
+  set_blocked_function(L, globals, "loadfile", "loadfile", kNoCode);
+  set_blocked_function(L, globals, "dofile", "dofile", kNoCode);
+  set_blocked_function(L, globals, "loadstring", "loadstring", kNoCode);
   set_blocked_function(L, globals, "require", "require", " (put helpers in the script itself)");
   set_blocked_function(L, globals, "print", "print", no_output);
   set_blocked_function(L, globals, "warn", "warn", no_output);
@@ -311,8 +301,7 @@ int setup_body(lua_State* L) {
   lua_pushcclosure(L, safe_setmetatable, 1);
   lua_setfield(L, globals, "setmetatable");
 
-  const char* no_system = " (no file, process or system access)";
-  push_blocked_module(L, "io", no_system);
+  push_blocked_module(L, "io", kNoSystem);
   lua_setfield(L, globals, "io");
   push_blocked_module(L, "package", " (no modules; put helpers in the script itself)");
   lua_setfield(L, globals, "package");
@@ -320,11 +309,13 @@ int setup_body(lua_State* L) {
   lua_setfield(L, globals, "debug");
   push_blocked_module(L, "coroutine", "");
   lua_setfield(L, globals, "coroutine");
+}
 
-  // os keeps only clock and time.
+// os keeps only clock and time; string loses dump; math.random draws from the call's generator.
+void restrict_os_string_math(lua_State* L, int globals) {
   luaL_requiref(L, LUA_OSLIBNAME, luaopen_os, 0);
   const int full_os = lua_gettop(L);
-  push_blocked_module(L, "os", no_system);
+  push_blocked_module(L, "os", kNoSystem);
   for (const char* kept : {"clock", "time"}) {  // raw: the table refuses assignments
     lua_pushstring(L, kept);
     lua_getfield(L, full_os, kept);
@@ -334,7 +325,7 @@ int setup_body(lua_State* L) {
   lua_pop(L, 1);
 
   lua_getfield(L, globals, "string");
-  set_blocked_function(L, lua_gettop(L), "dump", "string.dump", no_code);
+  set_blocked_function(L, lua_gettop(L), "dump", "string.dump", kNoCode);
   lua_pop(L, 1);
 
   lua_getfield(L, globals, "math");
@@ -343,8 +334,10 @@ int setup_body(lua_State* L) {
   set_blocked_function(L, lua_gettop(L), "randomseed", "math.randomseed",
                        " (math.random draws from the generator of the current call)");
   lua_pop(L, 1);
+}
 
-  // The generator: one userdata whose target is set for each call.
+// The generator: one userdata whose target is set for each call.
+void install_rng_object(lua_State* L) {
   EngineContext& c = context_of(L);
   c.rng_userdata = lua_newuserdatauv(L, 0, 0);
   luaL_newmetatable(L, kRngMetatable);
@@ -358,6 +351,24 @@ int setup_body(lua_State* L) {
   lua_setfield(L, -2, "__metatable");
   lua_setmetatable(L, -2);
   lua_setfield(L, LUA_REGISTRYINDEX, "labecop.rng_object");
+}
+
+int setup_body(lua_State* L) {
+  const auto* params = static_cast<const Params*>(context_of(L).payload);
+  const luaL_Reg libraries[] = {{LUA_GNAME, luaopen_base},
+                                {LUA_MATHLIBNAME, luaopen_math},
+                                {LUA_STRLIBNAME, luaopen_string},
+                                {LUA_TABLIBNAME, luaopen_table},
+                                {LUA_UTF8LIBNAME, luaopen_utf8}};
+  for (const auto& lib : libraries) {
+    luaL_requiref(L, lib.name, lib.func, 1);
+    lua_pop(L, 1);
+  }
+  lua_pushglobaltable(L);
+  const int globals = lua_gettop(L);
+  block_unsafe_globals(L, globals);
+  restrict_os_string_math(L, globals);
+  install_rng_object(L);
 
   lua_newtable(L);
   const int params_table = lua_gettop(L);
