@@ -4,7 +4,7 @@
 // Variants of the Lua model: "lua" is lua/examples/light_dark_1d.lua as
 // shipped (with predict_gaussian_observation, so LABECOP re-weights from its
 // cache); "lua_batch" drops that function (LABECOP calls the script's
-// obs_log_likelihood_batch once per depth); "nolimit" runs without the
+// obs_log_density_batch once per depth); "nolimit" runs without the
 // instruction-count hook (instruction_limit = 0).
 #include <benchmark/benchmark.h>
 

@@ -4,13 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
+#include "labecop/statistics.hpp"
 #include "passage/passage.hpp"
 
 namespace labecop::passage_runs {
@@ -36,14 +37,13 @@ Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std
   sim.particles = 1000;
   Summary s;
   s.runs = runs;
-  double sum = 0.0, sum_sq = 0.0;
+  std::vector<double> returns;
   for (int i = 0; i < runs; ++i) {
     const std::uint64_t run_seed = derive_seed(seed, static_cast<std::uint64_t>(i));
     auto planner = make_planner(model, RunSeeds::of(run_seed).planner);
     const RunResult r = simulate_run(model, *planner, sim, run_seed);
     EXPECT_NE(r.terminal_reason, "error") << r.error;
-    sum += r.discounted_return;
-    sum_sq += r.discounted_return * r.discounted_return;
+    returns.push_back(r.discounted_return);
     const int scans = r.action_counts[Passage::kScan];
     s.scans_per_run += scans;
     s.runs_with_scan += scans > 0;
@@ -51,9 +51,9 @@ Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std
     s.depletions += r.depletions;
     s.goal_rate += r.terminal_reason == "terminal" && r.final_reward == 1000.0;
   }
-  s.mean = sum / runs;
-  const double sd = std::sqrt(std::max(0.0, sum_sq / runs - s.mean * s.mean) * runs / (runs - 1.0));
-  s.ci95 = 1.96 * sd / std::sqrt(static_cast<double>(runs));
+  const SampleStats stats = sample_stats(returns);
+  s.mean = stats.mean;
+  s.ci95 = stats.ci95;
   s.scans_per_run /= runs;
   s.runs_with_scan /= runs;
   s.goal_rate /= runs;

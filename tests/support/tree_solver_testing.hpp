@@ -14,6 +14,7 @@
 #include "labecop/belief.hpp"
 #include "labecop/planner.hpp"
 #include "labecop/simulator.hpp"
+#include "run_summary.hpp"
 
 namespace tree_testing {
 
@@ -185,21 +186,8 @@ inline double light_dark_best_open_loop(double g = 0.95) {
   return best;
 }
 
-struct RunSummary {
-  double mean = 0.0, ci95 = 0.0, mean_steps = 0.0;
-  int runs = 0;
-};
-
-inline RunSummary summarise(const std::vector<double>& returns, double steps) {
-  RunSummary s;
-  s.runs = static_cast<int>(returns.size());
-  for (double r : returns) s.mean += r / s.runs;
-  double var = 0.0;
-  for (double r : returns) var += (r - s.mean) * (r - s.mean) / (s.runs - 1);
-  s.ci95 = 1.96 * std::sqrt(var / s.runs);
-  s.mean_steps = steps / s.runs;
-  return s;
-}
+using run_testing::RunSummary;
+using run_testing::summarise;
 
 // Same actions and statistics, bit for bit (NaN equals NaN).
 inline void expect_identical_runs(const RunResult& a, const RunResult& b) {

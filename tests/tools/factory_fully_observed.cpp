@@ -13,10 +13,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "factory_4dof/factory_4dof.hpp"
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
+#include "labecop/statistics.hpp"
 
 using namespace labecop;
 using namespace labecop::factory4dof;
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   int goals = 0, failures = 0;
-  double sum = 0.0, sum_sq = 0.0, goal_steps = 0.0, plan_s = 0.0;
+  std::vector<double> returns;
+  double goal_steps = 0.0, plan_s = 0.0;
   long long plan_calls = 0, total_episodes = 0;
   for (int run = 0; run < runs; ++run) {
     const RunSeeds seeds = RunSeeds::of(derive_seed(seed, static_cast<std::uint64_t>(run)));
@@ -57,8 +60,7 @@ int main(int argc, char** argv) {
       goals += goal;
       failures += r.terminal_reason == "terminal" && !goal;
       goal_steps += goal ? r.steps : 0;
-      sum += r.discounted_return;
-      sum_sq += r.discounted_return * r.discounted_return;
+      returns.push_back(r.discounted_return);
       plan_s += r.mean_plan_time_s * r.steps;
       total_episodes += static_cast<long long>(r.mean_episodes * r.steps);
       std::printf("run %d: %s after %d steps, return %.2f%s%s\n", run, r.terminal_reason.c_str(),
@@ -105,14 +107,12 @@ int main(int argc, char** argv) {
         break;
       }
     }
-    sum += ret;
-    sum_sq += ret * ret;
+    returns.push_back(ret);
     std::printf("run %d: %s after %d steps, return %.2f\n", run, end, t, ret);
     std::fflush(stdout);
   }
-  const double n = runs;
-  const double mean = sum / n;
-  const double sd = runs > 1 ? std::sqrt(std::max(0.0, (sum_sq - n * mean * mean) / (n - 1))) : 0.0;
+  const SampleStats stats = sample_stats(returns);
+  const double ci95 = runs > 1 ? stats.ci95 : 0.0;  // one run: no spread to report
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
       "CI); %.0f episodes/s, %.0f s\n",
       pomdp ? "on the POMDP" : "fully observed", gravity, leaf.c_str(), c, episodes,
       static_cast<unsigned long long>(seed), goals, runs, failures,
-      goals ? goal_steps / goals : NAN, mean, 1.96 * sd / std::sqrt(n),
+      goals ? goal_steps / goals : NAN, stats.mean, ci95,
       static_cast<double>(total_episodes) / plan_s, seconds);
   return 0;
 }

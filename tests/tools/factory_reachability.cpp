@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "factory_4dof/factory_4dof.hpp"
+#include "labecop/statistics.hpp"
 
 using namespace labecop;
 using namespace labecop::factory4dof;
@@ -168,7 +169,8 @@ int main(int argc, char** argv) {
   if (closed_loop_runs > 0) {
     start = std::chrono::steady_clock::now();
     int goals = 0;
-    double sum = 0.0, sum_sq = 0.0, goal_steps = 0.0;
+    std::vector<double> returns;
+    double goal_steps = 0.0;
     for (int run = 0; run < closed_loop_runs; ++run) {
       Rng rng(derive_seed(seed + 1000, static_cast<std::uint64_t>(run)));
       State s{}, next{};
@@ -194,19 +196,16 @@ int main(int argc, char** argv) {
           break;
         }
       }
-      sum += ret;
-      sum_sq += ret * ret;
+      returns.push_back(ret);
       std::printf("closed-loop run %d: %s after %d steps, return %.2f\n", run, end, t, ret);
       std::fflush(stdout);
     }
-    const double n = closed_loop_runs;
-    const double mean = sum / n,
-                 sd = std::sqrt(std::max(0.0, sum_sq / n - mean * mean) * n / (n - 1));
+    const SampleStats stats = sample_stats(returns);
     std::printf(
         "closed loop, fully observed (gravity %d, width %zu, seed %llu): goal %d/%d, "
         "mean steps to goal %.1f, return %.1f ± %.1f (95%% CI), %.0f s\n",
         gravity, closed_loop_width, static_cast<unsigned long long>(seed), goals, closed_loop_runs,
-        goals ? goal_steps / goals : NAN, mean, 1.96 * sd / std::sqrt(n), seconds_since(start));
+        goals ? goal_steps / goals : NAN, stats.mean, stats.ci95, seconds_since(start));
   }
   return plan.reaches_goal ? 0 : 1;
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "labecop/error.hpp"
@@ -11,6 +12,7 @@
 #include "labecop/simulator.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
 #include "rock_sample/rock_sample.hpp"
+#include "run_summary.hpp"
 #include "tag/tag.hpp"
 #include "tiger/tiger.hpp"
 #include "tiger_oracle.hpp"
@@ -35,24 +37,14 @@ DespotOptions options(int k, int depth = 90) {
   return o;
 }
 
-struct Summary {
-  double mean, ci;
-};
-
-Summary run_many(const Model& m, const DespotOptions& o, std::int64_t trials, int runs) {
+run_testing::RunSummary run_many(const Model& m, const DespotOptions& o, std::int64_t trials,
+                                 int runs) {
   SimOptions opt;
   opt.budget.episodes = trials;
   opt.particles = 1000;
-  double sum = 0, sq = 0;
-  for (int run = 0; run < runs; ++run) {
-    DespotPlanner planner(m, o, RunSeeds::of(std::uint64_t(run)).planner);
-    const RunResult r = simulate_run(m, planner, opt, std::uint64_t(run));
-    EXPECT_NE(r.terminal_reason, "error") << r.error;
-    sum += r.discounted_return;
-    sq += r.discounted_return * r.discounted_return;
-  }
-  const double mean = sum / runs;
-  return {mean, 1.96 * std::sqrt(std::max(0.0, (sq - runs * mean * mean) / (runs - 1) / runs))};
+  return run_testing::run_seeded(m, opt, runs, [&](std::uint64_t planner_seed) {
+    return std::make_unique<DespotPlanner>(m, o, planner_seed);
+  });
 }
 
 }  // namespace
@@ -224,25 +216,25 @@ TEST(Despot, TigerListensUntilConfidentThenOpensTheRightDoor) {
 
 TEST(Despot, RockSample7x8CheapBudget) {
   RockSample m;
-  const Summary s = run_many(m, options(50), 20, 20);
+  const run_testing::RunSummary s = run_many(m, options(50), 20, 20);
   std::printf("DESPOT RockSample(7,8) K=50, 20 trials/step: %.2f +- %.2f over 20 runs\n", s.mean,
-              s.ci);
+              s.ci95);
   // Going EAST at once is worth 10·0.95^6 = 7.35; sampling the good rocks is worth more.
   EXPECT_GT(s.mean, 12.0);
 }
 
 TEST(Despot, TagCheapBudget) {
   Tag m;
-  const Summary s = run_many(m, options(50), 10, 20);
-  std::printf("DESPOT Tag K=50, 10 trials/step: %.2f +- %.2f over 20 runs\n", s.mean, s.ci);
+  const run_testing::RunSummary s = run_many(m, options(50), 10, 20);
+  std::printf("DESPOT Tag K=50, 10 trials/step: %.2f +- %.2f over 20 runs\n", s.mean, s.ci95);
   EXPECT_GT(s.mean, -12.0);
 }
 
 TEST(Despot, BeatsTheBestOpenLoopPolicyOnLightDark1D) {
   LightDark1D m;  // upper bound 100, lower bound "declare now" (docs/scenarios.md §LightDark.2)
   const double open_loop = 35.595;  // pomcpow_test derives it: +10 x9, -10 x6, declare
-  const Summary s = run_many(m, options(500, 10), 300, 100);
+  const run_testing::RunSummary s = run_many(m, options(500, 10), 300, 100);
   std::printf("DESPOT LightDark1D K=500 D=10, 300 trials/step: %.2f +- %.2f over 100 runs\n",
-              s.mean, s.ci);
+              s.mean, s.ci95);
   EXPECT_GT(s.mean, open_loop + 10.0);
 }

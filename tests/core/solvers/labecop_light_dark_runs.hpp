@@ -5,26 +5,26 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include "labecop/registry.hpp"
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
+#include "run_summary.hpp"
 
 namespace labecop::light_dark_runs {
 
-struct Summary {
-  double mean, ci95, mean_steps;
-};
-
-inline Summary run_many(int runs, std::int64_t episodes, double c, std::uint64_t seed) {
+inline run_testing::RunSummary run_many(int runs, std::int64_t episodes, double c,
+                                        std::uint64_t seed) {
   LightDark1D m;
   LabecopOptions o;
   o.c = c;
-  double sum = 0, sum2 = 0, steps = 0;
+  std::vector<double> returns;
+  double steps = 0;
   for (int i = 0; i < runs; ++i) {
     const std::uint64_t run_seed = derive_seed(seed, static_cast<std::uint64_t>(i));
     LabecopPlanner p(m, o, RunSeeds::of(run_seed).planner);
@@ -33,17 +33,14 @@ inline Summary run_many(int runs, std::int64_t episodes, double c, std::uint64_t
     so.particles = 1000;
     const RunResult r = simulate_run(m, p, so, run_seed);
     EXPECT_EQ(r.terminal_reason, "terminal") << r.error;
-    sum += r.discounted_return;
-    sum2 += r.discounted_return * r.discounted_return;
+    returns.push_back(r.discounted_return);
     steps += r.steps;
   }
-  const double mean = sum / runs;
-  const double sd = std::sqrt(std::max(0.0, sum2 / runs - mean * mean) * runs / (runs - 1));
-  return {mean, 1.96 * sd / std::sqrt(runs), steps / runs};
+  return run_testing::summarise(returns, steps);
 }
 
 inline void expect_beats_every_open_loop_policy(int runs) {
-  const Summary s = run_many(runs, 1000, 20.0, 1);
+  const run_testing::RunSummary s = run_many(runs, 1000, 20.0, 1);
   std::printf("labecop light_dark_1d: %d runs, 1000 episodes/step: %.2f +- %.2f, %.1f steps\n",
               runs, s.mean, s.ci95, s.mean_steps);
   // The best open-loop policy we know uses the clamp: nine moves of -10 put

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <set>
 #include <vector>
 
 #include "labecop/registry.hpp"
 #include "labecop/simulator.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
+#include "run_summary.hpp"
 #include "tiger/tiger.hpp"
 #include "tiger_oracle.hpp"
 
@@ -315,18 +317,11 @@ TEST(Pomcpow, BeatsTheBestOpenLoopPolicyOnLightDark1D) {
   opt.budget.episodes = 10000;
   opt.particles = 1000;
   // Measured: 53.05 +- 4.56 over these 40 runs (100 runs: 58.4 +- 3.0).
-  const int runs = 40;
-  double sum = 0, sq = 0;
-  for (int run = 0; run < runs; ++run) {
-    PomcpowPlanner planner(m, light_dark_options(3.25), RunSeeds::of(std::uint64_t(run)).planner);
-    const RunResult r = simulate_run(m, planner, opt, std::uint64_t(run));
-    ASSERT_NE(r.terminal_reason, "error") << r.error;
-    sum += r.discounted_return;
-    sq += r.discounted_return * r.discounted_return;
-  }
-  const double mean = sum / runs;
-  const double ci = 1.96 * std::sqrt((sq - runs * mean * mean) / (runs - 1) / runs);
-  std::printf("POMCPOW LightDark1D: %.2f +- %.2f over %d runs (open loop %.2f)\n", mean, ci, runs,
-              open_loop);
-  EXPECT_GT(mean, open_loop + 10.0);
+  const run_testing::RunSummary s =
+      run_testing::run_seeded(m, opt, 40, [&](std::uint64_t planner_seed) {
+        return std::make_unique<PomcpowPlanner>(m, light_dark_options(3.25), planner_seed);
+      });
+  std::printf("POMCPOW LightDark1D: %.2f +- %.2f over %d runs (open loop %.2f)\n", s.mean, s.ci95,
+              s.runs, open_loop);
+  EXPECT_GT(s.mean, open_loop + 10.0);
 }
