@@ -17,7 +17,6 @@ add_executable(labecop-cli
   options.cpp
   progress.cpp
   summary.cpp
-  summary_csv.cpp
   summary_table.cpp)
 target_link_libraries(labecop-cli PRIVATE labecop::labecop labecop_warnings CLI11::CLI11 fmt::fmt
                                           nlohmann_json::nlohmann_json)

@@ -14,7 +14,6 @@ void print_summary(const lbc_experiment* experiment, const std::string& format);
 // The last run's summary rows; their strings are borrowed from the experiment.
 std::vector<lbc_result_row> result_rows(const lbc_experiment* experiment);
 
-void print_summary_csv(const std::vector<lbc_result_row>& rows);
 void print_summary_table(const lbc_experiment* experiment, const std::vector<lbc_result_row>& rows);
 
 }  // namespace cli

@@ -267,6 +267,16 @@ LBC_API int lbc_experiment_summary_json(const lbc_experiment* experiment, char* 
   });
 }
 
+LBC_API int lbc_experiment_summary_csv(const lbc_experiment* experiment, char* buf, size_t capacity,
+                                       size_t* needed) {
+  return guard([&] {
+    if (!experiment) return invalid("lbc_experiment_summary_csv: experiment is NULL");
+    if (!experiment->result)
+      return invalid("lbc_experiment_summary_csv: the experiment has not run");
+    return copy_text(labecop::summary_csv(experiment->result->summaries), buf, capacity, needed);
+  });
+}
+
 LBC_API int lbc_run_stats_init(lbc_run_stats* stats, size_t size) {
   if (!init_struct(stats, size))
     return invalid("lbc_run_stats_init: NULL, or size < sizeof(lbc_run_stats)");

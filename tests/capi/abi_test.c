@@ -291,6 +291,27 @@ static void test_planner(void) {
   lbc_planner_free(orphan);
 }
 
+/* The CSV summary of a finished run of one solver entry without sweep. */
+static void check_summary_csv(const lbc_experiment* e) {
+  static const char header[] =
+      "point,solver,solver_name,runs,failed,mean,ci95,std,mean_undiscounted,mean_steps,"
+      "mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s\n";
+  size_t needed = 0;
+  CHECK_ERROR(lbc_experiment_summary_csv(e, NULL, 0, &needed), LBC_EBUFSIZE);
+  CHECK(needed > sizeof header);
+  char small[8];
+  CHECK_ERROR(lbc_experiment_summary_csv(e, small, sizeof small, &needed), LBC_EBUFSIZE);
+  CHECK(small[0] == '\0');
+  char* csv = malloc(needed);
+  CHECK_OK(lbc_experiment_summary_csv(e, csv, needed, NULL));
+  CHECK(strlen(csv) + 1 == needed);
+  CHECK(strncmp(csv, header, sizeof header - 1) == 0);
+  CHECK(strncmp(csv + sizeof header - 1, ",labecop,labecop,2,0,", 21) == 0);
+  CHECK(csv[needed - 2] == '\n');
+  free(csv);
+  CHECK_ERROR(lbc_experiment_summary_csv(NULL, NULL, 0, &needed), LBC_EINVAL);
+}
+
 static void test_experiment(void) {
   lbc_experiment* e = NULL;
   CHECK_ERROR(lbc_experiment_open(&e, "/nonexistent/e.toml"), LBC_ENOTFOUND);
@@ -318,6 +339,7 @@ static void test_experiment(void) {
   CHECK(strstr(report, "    cc = 20\n    ^\n") != NULL);
   CHECK_ERROR(lbc_experiment_run(e, NULL, NULL), LBC_ECONFIG);
   CHECK_ERROR(lbc_experiment_summary_json(e, report, sizeof report, NULL), LBC_EINVAL);
+  CHECK_ERROR(lbc_experiment_summary_csv(e, report, sizeof report, NULL), LBC_EINVAL);
   lbc_experiment_free(e);
 
   const char* good =
@@ -372,6 +394,7 @@ static void test_experiment(void) {
   CHECK_ERROR(lbc_experiment_summary_json(e, summary, 10, &needed), LBC_EBUFSIZE);
   CHECK_OK(lbc_experiment_summary_json(e, summary, sizeof summary, NULL));
   CHECK(strncmp(summary, "{\"model\":\"light_dark_1d\",\"runs\":2,\"seed\":1,\"results\":[", 53) == 0);
+  check_summary_csv(e);
 
   /* A progress callback that returns nonzero cancels. */
   CHECK_OK(lbc_experiment_set_threads(e, 1));

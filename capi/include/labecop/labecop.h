@@ -480,6 +480,18 @@ LBC_API int lbc_experiment_cancel(lbc_experiment* experiment);
 LBC_API int lbc_experiment_summary_json(const lbc_experiment* experiment, char* buf,
                                         size_t capacity, size_t* needed);
 
+/* The summary of the last run as CSV, what labecop-cli prints for --format
+   csv: a header line, then one line per row of lbc_experiment_result, every
+   line ending in '\n'. The columns: point, solver, solver_name, runs, failed,
+   mean, ci95, std, mean_undiscounted, mean_steps, mean_episodes_per_step,
+   median_episodes_per_step, mean_plan_time_s. A field with a comma, a quote or
+   a line break is quoted (quotes doubled, line breaks turned into spaces);
+   NaN is an empty field.
+   Nullable: buf when capacity is 0; needed.
+   Errors: LBC_EINVAL (NULL, or not run yet), LBC_EBUFSIZE. */
+LBC_API int lbc_experiment_summary_csv(const lbc_experiment* experiment, char* buf,
+                                       size_t capacity, size_t* needed);
+
 /* Counts of the last run. */
 typedef struct lbc_run_stats {
   uint32_t struct_size; /* sizeof(lbc_run_stats), set by lbc_run_stats_init */

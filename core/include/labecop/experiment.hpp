@@ -110,6 +110,11 @@ std::vector<SolverSummary> summarise(const ExperimentPlan& plan, std::span<const
 // docs/toml-reference.md's summary object: {"model", "runs", "seed", "results": [...]}.
 std::string summary_json(const ExperimentPlan& plan, std::span<const SolverSummary> rows);
 
+// The summary rows as CSV, one line each after a header line (the CLI's --format
+// csv): point,solver,solver_name,runs,failed,mean,ci95,std,mean_undiscounted,
+// mean_steps,mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s.
+std::string summary_csv(std::span<const SolverSummary> rows);
+
 // The JSON Lines record of one run ({"type":"run", ...}).
 std::string run_record_json(const RunRecord& record);
 
