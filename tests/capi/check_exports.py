@@ -13,7 +13,8 @@ if not names:
 if foreign:
     sys.exit(f"{lib}: {len(foreign)} exported symbol(s) outside the C ABI, e.g. {foreign[:10]}")
 required = ["lbc_version_number", "lbc_last_error", "lbc_model_create", "lbc_planner_create",
-            "lbc_planner_plan", "lbc_planner_update", "lbc_experiment_run", "lbc_registry_json"]
+            "lbc_planner_plan", "lbc_planner_update", "lbc_experiment_run", "lbc_registry_json",
+            "lbc_experiment_summary_json", "lbc_experiment_summary_csv"]
 missing = [r for r in required if r not in names]
 if missing:
     sys.exit(f"{lib}: missing {missing}")

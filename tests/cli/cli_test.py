@@ -175,6 +175,10 @@ def case_run_json():
     lines = p.stdout.strip().splitlines()
     require(lines[0].startswith("point,solver,solver_name,runs,failed,mean,ci95"), "csv header", p)
     require(lines[1].startswith(",labecop,labecop,3,0,"), "csv row", p)
+    # Labels with a comma, a quote or a line break stay one quoted field.
+    odd = write("odd.toml", TINY.replace('c = 20.0\n', 'c = 20.0\nlabel = "a,\\"b\\"\\r"\n'))
+    p = run(odd, "--format", "csv", "--runs", "1", expect=0)
+    require(p.stdout.splitlines()[1].startswith(',"a,""b"" ",labecop,1,0,'), "csv quoting", p)
     p = run(tiny, "--format", "table", expect=0)
     require("mean ± 95% CI" in p.stdout and "labecop" in p.stdout, "table", p)
 
