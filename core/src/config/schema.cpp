@@ -10,28 +10,38 @@ namespace labecop::config_detail {
 const std::vector<std::string> kRootKeys = {"schema",   "model",      "solver",
                                             "planning", "experiment", "sweep"};
 
-const ParamTable& planning_table() {
-  static const ParamTable t = {
-      real_param("time_s", 1.0, "wall-clock planning budget per step in seconds; 0 = none", 0.0,
-                 1e9),
-      int_param("episodes", 0, "episode (simulation) budget per step; 0 = none", 0),
-      int_param("particles", 1000, "particles of the SIR belief filter", 1, 100000000),
-  };
-  return t;
+// The [planning] and [experiment] keys, bound to the settings structs of
+// config.hpp: their initialisers are the one place a default is written.
+const ParamBinder<PlanningSettings>& planning_params() {
+  static const ParamBinder<PlanningSettings> binder =
+      ParamBinder<PlanningSettings>()
+          .real(&PlanningSettings::time_s, "time_s",
+                "wall-clock planning budget per step in seconds; 0 = none", 0.0, 1e9)
+          .integer(&PlanningSettings::episodes, "episodes",
+                   "episode (simulation) budget per step; 0 = none", 0)
+          .integer(&PlanningSettings::particles, "particles", "particles of the SIR belief filter",
+                   1, 100000000);
+  return binder;
 }
 
-const ParamTable& experiment_table() {
-  static const ParamTable t = {
-      int_param("runs", 100, "number of runs (episodes of the real problem) per solver", 1,
-                1000000000),
-      int_param("seed", 1, "experiment seed; run i uses derive_seed(seed, i)", 0),
-      int_param("threads", 0, "worker threads; 0 = all cores", 0, 4096),
-      int_param("max_steps", 0, "steps per run; 0 = the model's default", 0,
-                std::numeric_limits<int>::max()),
-      string_param("output", "", "per-run result file (.jsonl or .csv); empty = none"),
-  };
-  return t;
+const ParamBinder<ExperimentSettings>& experiment_params() {
+  static const ParamBinder<ExperimentSettings> binder =
+      ParamBinder<ExperimentSettings>()
+          .integer(&ExperimentSettings::runs, "runs",
+                   "number of runs (episodes of the real problem) per solver", 1, 1000000000)
+          .integer(&ExperimentSettings::seed, "seed",
+                   "experiment seed; run i uses derive_seed(seed, i)", 0)
+          .integer(&ExperimentSettings::threads, "threads", "worker threads; 0 = all cores", 0,
+                   4096)
+          .integer(&ExperimentSettings::max_steps, "max_steps",
+                   "steps per run; 0 = the model's default", 0, std::numeric_limits<int>::max())
+          .string(&ExperimentSettings::output, "output",
+                  "per-run result file (.jsonl or .csv); empty = none");
+  return binder;
 }
+
+const ParamTable& planning_table() { return planning_params().table(); }
+const ParamTable& experiment_table() { return experiment_params().table(); }
 
 namespace {
 

@@ -5,12 +5,15 @@
 #include <string>
 #include <vector>
 
+#include "labecop/config.hpp"
 #include "labecop/params.hpp"
 
 namespace labecop::config_detail {
 
 extern const std::vector<std::string> kRootKeys;
 
+const ParamBinder<PlanningSettings>& planning_params();
+const ParamBinder<ExperimentSettings>& experiment_params();
 const ParamTable& planning_table();
 const ParamTable& experiment_table();
 

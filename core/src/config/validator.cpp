@@ -150,16 +150,10 @@ void Validator::validate_settings(const Sections& s, ExperimentConfig& out) {
     check_table(s.planning->value, planning_table(), {}, "[planning]", "", planning_values);
   if (s.experiment && expect_table(*s.experiment, "[experiment]"))
     check_table(s.experiment->value, experiment_table(), {}, "[experiment]", "", experiment_values);
-  const Params p = planning_values.resolved(planning_table(), "[planning]");
-  out.planning.time_s = p.real("time_s");
-  out.planning.episodes = p.integer("episodes");
-  out.planning.particles = p.integer("particles");
-  const Params ex = experiment_values.resolved(experiment_table(), "[experiment]");
-  out.experiment.runs = ex.integer("runs");
-  out.experiment.seed = static_cast<std::uint64_t>(ex.integer("seed"));
-  out.experiment.threads = ex.integer("threads");
-  out.experiment.max_steps = ex.integer("max_steps");
-  out.experiment.output = ex.string("output");
+  out.planning =
+      planning_params().options(planning_values.resolved(planning_table(), "[planning]"));
+  out.experiment =
+      experiment_params().options(experiment_values.resolved(experiment_table(), "[experiment]"));
 
   if (out.planning.time_s <= 0.0 && out.planning.episodes <= 0)
     diags_.add(s.planning ? s.planning->key_loc : file_start_,
