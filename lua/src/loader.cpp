@@ -22,24 +22,27 @@ std::unique_ptr<LuaModel> LuaModelFactory::create_lua() const {
   return std::make_unique<LuaModel>(script_);
 }
 
-ParamTable lua_limit_params() {
-  const LuaLimits defaults;
-  return {
-      int_param("memory_limit_mb", defaults.memory_limit_mb,
-                "memory cap of each Lua model instance (its lua_State), in MiB", 1, 1 << 20),
-      int_param("instruction_limit", defaults.instruction_limit,
-                "Lua VM instructions allowed per model-function call (a batch call over n "
-                "states gets n times as many; the script's top level 100 times); 0 = no limit",
-                0),
-  };
+namespace {
+
+// The limits as [model] options, bound to LuaLimits: its initialisers are the
+// defaults.
+const ParamBinder<LuaLimits>& lua_limit_binder() {
+  static const ParamBinder<LuaLimits> binder =
+      ParamBinder<LuaLimits>()
+          .integer(&LuaLimits::memory_limit_mb, "memory_limit_mb",
+                   "memory cap of each Lua model instance (its lua_State), in MiB", 1, 1 << 20)
+          .integer(&LuaLimits::instruction_limit, "instruction_limit",
+                   "Lua VM instructions allowed per model-function call (a batch call over n "
+                   "states gets n times as many; the script's top level 100 times); 0 = no limit",
+                   0);
+  return binder;
 }
 
-LuaLimits lua_limits_from(const Params& resolved) {
-  LuaLimits limits;
-  limits.memory_limit_mb = resolved.integer("memory_limit_mb");
-  limits.instruction_limit = resolved.integer("instruction_limit");
-  return limits;
-}
+}  // namespace
+
+ParamTable lua_limit_params() { return lua_limit_binder().table(); }
+
+LuaLimits lua_limits_from(const Params& resolved) { return lua_limit_binder().options(resolved); }
 
 namespace {
 
