@@ -16,16 +16,13 @@ Agent::Agent(const Model& model, Planner& planner, std::uint64_t filter_seed, in
       filter_rng_(filter_seed),
       belief_(model.state_dim()) {}
 
+// The references bind to the heap objects, which moving the owners in does not move.
 Agent::Agent(std::unique_ptr<Model> model, std::unique_ptr<Planner> planner,
              std::uint64_t filter_seed, int horizon, double max_proposal_factor)
-    : owned_model_(std::move(model)),
-      owned_planner_(std::move(planner)),
-      model_(*owned_model_),
-      planner_(*owned_planner_),
-      horizon_(horizon > 0 ? horizon : model_.max_steps()),
-      max_proposal_factor_(max_proposal_factor),
-      filter_rng_(filter_seed),
-      belief_(model_.state_dim()) {}
+    : Agent(*model, *planner, filter_seed, horizon, max_proposal_factor) {
+  owned_model_ = std::move(model);
+  owned_planner_ = std::move(planner);
+}
 
 void Agent::make_filter(std::size_t particles) {
   filter_.emplace(model_, SirFilter::Options{particles, max_proposal_factor_});
@@ -34,7 +31,7 @@ void Agent::make_filter(std::size_t particles) {
 void Agent::reset(std::size_t particles) {
   planner_.reset();
   make_filter(particles);
-  has_belief_ = false;
+  has_belief_ = false;  // stays false if drawing the initial belief throws
   belief_ = filter_->initial_belief(filter_rng_);
   has_belief_ = true;
   steps_ = 0;
@@ -62,7 +59,7 @@ const SirReport& Agent::update(int action, std::span<const double> o, bool termi
   last_report_ = {};
   if (terminal) return last_report_;
   if (!filter_) throw std::logic_error("Agent::update before reset or set_belief");
-  last_report_ = filter_->update(belief_, action, o, terminal, filter_rng_);
+  last_report_ = filter_->update(belief_, action, o, /*terminal=*/false, filter_rng_);
   planner_.update(action, o, belief_);
   return last_report_;
 }
