@@ -100,6 +100,16 @@ int copy_text(const std::string& text, char* buf, std::size_t capacity, std::siz
   return LBC_OK;
 }
 
+int struct_size_error(const char* fn, const char* type, std::size_t size, std::size_t first_size,
+                      std::size_t current_size) {
+  const std::string head = std::string(fn) + ": " + type + " struct_size " + std::to_string(size);
+  if (size > current_size)
+    return invalid(head + " is newer than this library (" LBC_VERSION_STRING ", size " +
+                   std::to_string(current_size) + "): link a newer liblabecop");
+  return invalid(head + " is smaller than its first version (size " + std::to_string(first_size) +
+                 "): fill the struct with its init function, passing sizeof");
+}
+
 }  // namespace lbc_detail
 
 using namespace lbc_detail;

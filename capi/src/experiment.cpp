@@ -278,16 +278,13 @@ LBC_API int lbc_experiment_summary_csv(const lbc_experiment* experiment, char* b
 }
 
 LBC_API int lbc_run_stats_init(lbc_run_stats* stats, size_t size) {
-  if (!init_struct(stats, size))
-    return invalid("lbc_run_stats_init: NULL, or size < sizeof(lbc_run_stats)");
-  return LBC_OK;
+  return init_struct("lbc_run_stats_init", stats, size);
 }
 
 LBC_API int lbc_experiment_run_stats(const lbc_experiment* experiment, lbc_run_stats* stats) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_run_stats: experiment is NULL");
-    if (!struct_ok(stats))
-      return invalid("lbc_experiment_run_stats: call lbc_run_stats_init first");
+    if (int s = check_struct("lbc_experiment_run_stats", stats, "stats")) return s;
     if (!experiment->result) return invalid("lbc_experiment_run_stats: the experiment has not run");
     const labecop::ExperimentResult& r = *experiment->result;
     stats->new_runs = r.new_runs;
@@ -300,9 +297,7 @@ LBC_API int lbc_experiment_run_stats(const lbc_experiment* experiment, lbc_run_s
 }
 
 LBC_API int lbc_result_row_init(lbc_result_row* row, size_t size) {
-  if (!init_struct(row, size))
-    return invalid("lbc_result_row_init: NULL, or size < sizeof(lbc_result_row)");
-  return LBC_OK;
+  return init_struct("lbc_result_row_init", row, size);
 }
 
 LBC_API int lbc_experiment_result_count(const lbc_experiment* experiment, size_t* count) {
@@ -320,7 +315,7 @@ LBC_API int lbc_experiment_result(const lbc_experiment* experiment, size_t index
                                   lbc_result_row* row) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_result: experiment is NULL");
-    if (!struct_ok(row)) return invalid("lbc_experiment_result: call lbc_result_row_init first");
+    if (int s = check_struct("lbc_experiment_result", row, "row")) return s;
     if (!experiment->result) return invalid("lbc_experiment_result: the experiment has not run");
     const auto& rows = experiment->result->summaries;
     if (index >= rows.size())

@@ -47,21 +47,72 @@ inline int invalid(const std::string& message) { return set_error(LBC_EINVAL, me
 // Copies text with its NUL into a caller buffer, or reports the size needed.
 int copy_text(const std::string& text, char* buf, std::size_t capacity, std::size_t* needed);
 
-// Zeroes a caller struct of `size` bytes and records its size. The caller's
-// struct may be newer (larger) than this library's, never older in ABI 1.
+// ---- struct versions (docs/c-api.md, "Struct versions") ----------------------
+//
+// A struct that crosses the boundary may come from this header or an older
+// one: its struct_size is at least the size of the struct's first published
+// version and at most this library's sizeof. Fields only ever grow at the end
+// (making the struct larger), so a field lies inside the caller's struct when
+// it ends within struct_size; a larger size comes from a newer header whose
+// fields this library cannot honour, and is refused.
+
 template <class T>
-bool init_struct(T* s, std::size_t size) {
-  if (s == nullptr || size < sizeof(T) || size > UINT32_MAX) return false;
-  std::memset(static_cast<void*>(s), 0, size);
-  s->struct_size = static_cast<std::uint32_t>(size);
-  return true;
+struct StructVersions;
+
+// The first version of each struct is its size in ABI 1. When a struct grows,
+// its first_size becomes the end of its last version-1 field rounded up to the
+// struct's alignment, and the new fields are read with has_field.
+#define LBC_STRUCT_VERSION_1(T)                                \
+  template <>                                                  \
+  struct StructVersions<T> {                                   \
+    static constexpr const char* name = #T;                    \
+    static constexpr std::size_t first_size = sizeof(T);       \
+    static constexpr std::size_t current_size = sizeof(T);     \
+  };
+LBC_STRUCT_VERSION_1(lbc_model_info)
+LBC_STRUCT_VERSION_1(lbc_budget)
+LBC_STRUCT_VERSION_1(lbc_plan_stats)
+LBC_STRUCT_VERSION_1(lbc_belief_info)
+LBC_STRUCT_VERSION_1(lbc_run_stats)
+LBC_STRUCT_VERSION_1(lbc_result_row)
+#undef LBC_STRUCT_VERSION_1
+
+// LBC_OK when `size` is a version of T that this library handles, else
+// LBC_EINVAL with a message that starts with `fn` and says which way it is off.
+int struct_size_error(const char* fn, const char* type, std::size_t size, std::size_t first_size,
+                      std::size_t current_size);
+
+template <class T>
+int check_struct_size(const char* fn, std::size_t size) {
+  using V = StructVersions<T>;
+  if (size >= V::first_size && size <= V::current_size) return LBC_OK;
+  return struct_size_error(fn, V::name, size, V::first_size, V::current_size);
 }
 
-// Checks the struct_size of a caller struct; the caller must know every field
-// of this version (a newer, larger struct is fine).
+// Checks a caller struct before the library reads or fills it.
 template <class T>
-bool struct_ok(const T* s) {
-  return s != nullptr && s->struct_size >= sizeof(T);
+int check_struct(const char* fn, const T* s, const char* arg) {
+  if (s == nullptr) return invalid(std::string(fn) + ": " + arg + " is NULL");
+  return check_struct_size<T>(fn, s->struct_size);
+}
+
+// An init function: zeroes the caller's `size` bytes and records the size.
+template <class T>
+int init_struct(const char* fn, T* s, std::size_t size) {
+  if (s == nullptr) return invalid(std::string(fn) + ": the struct is NULL");
+  if (int status = check_struct_size<T>(fn, size)) return status;
+  std::memset(static_cast<void*>(s), 0, size);
+  s->struct_size = static_cast<std::uint32_t>(size);
+  return LBC_OK;
+}
+
+// Whether `field` lies inside the caller's version of the struct; for fields
+// added after version 1 (every version-1 field is inside once check_struct passed).
+template <class T, class F>
+bool has_field(const T* s, F T::*field) {
+  const auto offset = static_cast<std::size_t>(reinterpret_cast<const char*>(&(s->*field)) -
+                                               reinterpret_cast<const char*>(s));
+  return offset + sizeof(F) <= s->struct_size;
 }
 
 }  // namespace lbc_detail

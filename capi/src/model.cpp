@@ -132,16 +132,13 @@ LBC_API int lbc_model_create_script_text(lbc_model** out, const char* script_tex
 LBC_API void lbc_model_free(lbc_model* model) { delete model; }
 
 LBC_API int lbc_model_info_init(lbc_model_info* info, size_t size) {
-  if (!init_struct(info, size))
-    return invalid("lbc_model_info_init: NULL, or size < sizeof(lbc_model_info)");
-  return LBC_OK;
+  return init_struct("lbc_model_info_init", info, size);
 }
 
 LBC_API int lbc_model_get_info(const lbc_model* model, lbc_model_info* info) {
   return guard([&] {
     if (!model) return invalid("lbc_model_get_info: model is NULL");
-    if (!struct_ok(info))
-      return invalid("lbc_model_get_info: call lbc_model_info_init on info first");
+    if (int s = check_struct("lbc_model_get_info", info, "info")) return s;
     std::lock_guard<std::mutex> lock(model->mutex);
     const labecop::Model& m = *model->instance;
     info->state_dim = m.state_dim();

@@ -84,16 +84,13 @@ LBC_API int lbc_planner_set_belief(lbc_planner* planner, const double* states, s
 }
 
 LBC_API int lbc_budget_init(lbc_budget* budget, size_t size) {
-  if (!init_struct(budget, size))
-    return invalid("lbc_budget_init: NULL, or size < sizeof(lbc_budget)");
-  return LBC_OK;
+  return init_struct("lbc_budget_init", budget, size);
 }
 
 LBC_API int lbc_planner_plan(lbc_planner* planner, const lbc_budget* budget, int* action) {
   return guard([&] {
     if (!planner || !action) return invalid("lbc_planner_plan: planner or action is NULL");
-    if (!struct_ok(budget))
-      return invalid("lbc_planner_plan: call lbc_budget_init on budget first");
+    if (int s = check_struct("lbc_planner_plan", budget, "budget")) return s;
     if (int s = need_belief(planner, "lbc_planner_plan")) return s;
     if (!(budget->time_s > 0.0) && budget->episodes <= 0)
       return invalid("lbc_planner_plan: the budget sets neither time_s nor episodes");
@@ -130,8 +127,7 @@ LBC_API int lbc_planner_update(lbc_planner* planner, int action, const double* o
 }
 
 LBC_API int lbc_plan_stats_init(lbc_plan_stats* stats, size_t size) {
-  if (!init_struct(stats, size))
-    return invalid("lbc_plan_stats_init: NULL, or size < sizeof(lbc_plan_stats)");
+  if (int s = init_struct("lbc_plan_stats_init", stats, size)) return s;
   stats->action = -1;
   return LBC_OK;
 }
@@ -140,8 +136,7 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
                                   double* root_weight, size_t capacity) {
   return guard([&] {
     if (!planner) return invalid("lbc_planner_get_stats: planner is NULL");
-    if (!struct_ok(stats))
-      return invalid("lbc_planner_get_stats: call lbc_plan_stats_init on stats first");
+    if (int s = check_struct("lbc_planner_get_stats", stats, "stats")) return s;
     const int n = planner->agent.model().num_actions();
     stats->num_actions = n;
     if (!planner->agent.has_planned()) {
@@ -175,16 +170,13 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
 }
 
 LBC_API int lbc_belief_info_init(lbc_belief_info* info, size_t size) {
-  if (!init_struct(info, size))
-    return invalid("lbc_belief_info_init: NULL, or size < sizeof(lbc_belief_info)");
-  return LBC_OK;
+  return init_struct("lbc_belief_info_init", info, size);
 }
 
 LBC_API int lbc_planner_belief_info(const lbc_planner* planner, lbc_belief_info* info) {
   return guard([&] {
     if (!planner) return invalid("lbc_planner_belief_info: planner is NULL");
-    if (!struct_ok(info))
-      return invalid("lbc_planner_belief_info: call lbc_belief_info_init on info first");
+    if (int s = check_struct("lbc_planner_belief_info", info, "info")) return s;
     if (int s = need_belief(planner, "lbc_planner_belief_info")) return s;
     const labecop::ParticleBelief& b = planner->agent.belief();
     info->particles = b.size();

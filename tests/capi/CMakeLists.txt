@@ -7,6 +7,14 @@ target_compile_options(labecop_c_abi_test PRIVATE -Wall -Wextra -pedantic)
 add_test(NAME c_abi COMMAND labecop_c_abi_test)
 set_tests_properties(c_abi PROPERTIES TIMEOUT 120)
 
+# Version-1 structs (frozen_v1.h) are accepted; newer and too small sizes refused.
+add_executable(labecop_c_struct_versions_test struct_versions_test.c)
+set_target_properties(labecop_c_struct_versions_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_link_libraries(labecop_c_struct_versions_test PRIVATE labecop::labecop m)
+target_compile_options(labecop_c_struct_versions_test PRIVATE -Wall -Wextra -pedantic)
+add_test(NAME c_struct_versions COMMAND labecop_c_struct_versions_test)
+
 # The header as strict C99 and as C++, warnings as errors.
 add_executable(labecop_header_c99 header_c99.c)
 set_target_properties(labecop_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

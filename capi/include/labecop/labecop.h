@@ -16,8 +16,15 @@
    - Structs that cross the boundary start with uint32_t struct_size; fill
      them with their lbc_<struct>_init(&s, sizeof s) function first, so that
      the library knows which fields the caller's version of the struct has.
-     An init function returns LBC_EINVAL for NULL or a size smaller than this
-     version's struct.
+     Structs only grow at the end. The library accepts every size an earlier
+     header produced (from the struct's first version up to its own) and
+     reads or writes only the fields inside struct_size; fields a caller's
+     older struct lacks take their defaults. A size larger than the library's
+     struct (a newer header) or smaller than the first version is refused
+     with LBC_EINVAL, by the init function and by every call given the
+     struct, and nothing is written (docs/c-api.md, "Struct versions").
+     A struct the library hands to a callback (lbc_progress) carries the
+     library's size: read a field only if it lies inside struct_size.
    - Parameters are TOML text ("c = 20.0\ndiscretisation = { kind = \"grid\" }"),
      checked against the parameter tables that lbc_registry_json lists.
    - No C++ exception or Lua error ever crosses this boundary, and the library
