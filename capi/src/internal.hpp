@@ -62,12 +62,12 @@ struct StructVersions;
 // The first version of each struct is its size in ABI 1. When a struct grows,
 // its first_size becomes the end of its last version-1 field rounded up to the
 // struct's alignment, and the new fields are read with has_field.
-#define LBC_STRUCT_VERSION_1(T)                                \
-  template <>                                                  \
-  struct StructVersions<T> {                                   \
-    static constexpr const char* name = #T;                    \
-    static constexpr std::size_t first_size = sizeof(T);       \
-    static constexpr std::size_t current_size = sizeof(T);     \
+#define LBC_STRUCT_VERSION_1(T)                            \
+  template <>                                              \
+  struct StructVersions<T> {                               \
+    static constexpr const char* name = #T;                \
+    static constexpr std::size_t first_size = sizeof(T);   \
+    static constexpr std::size_t current_size = sizeof(T); \
   };
 LBC_STRUCT_VERSION_1(lbc_model_info)
 LBC_STRUCT_VERSION_1(lbc_budget)
@@ -75,6 +75,8 @@ LBC_STRUCT_VERSION_1(lbc_plan_stats)
 LBC_STRUCT_VERSION_1(lbc_belief_info)
 LBC_STRUCT_VERSION_1(lbc_run_stats)
 LBC_STRUCT_VERSION_1(lbc_result_row)
+LBC_STRUCT_VERSION_1(lbc_registry_entry)
+LBC_STRUCT_VERSION_1(lbc_param_info)
 #undef LBC_STRUCT_VERSION_1
 
 // LBC_OK when `size` is a version of T that this library handles, else

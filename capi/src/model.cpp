@@ -4,8 +4,7 @@
 #include <mutex>
 #include <vector>
 
-#include "handles.hpp"
-#include "internal.hpp"
+#include "factories.hpp"
 #include "labecop/config.hpp"
 
 using namespace lbc_detail;
@@ -23,14 +22,6 @@ int check_action(const labecop::Model& m, int action) {
   if (action < 0 || action >= m.num_actions())
     return invalid("action " + std::to_string(action) + " is out of range 0.." +
                    std::to_string(m.num_actions() - 1));
-  return LBC_OK;
-}
-
-int make_model(lbc_model** out, labecop::ModelSpec spec) {
-  std::unique_ptr<lbc_model> m(new lbc_model);
-  m->factory = registry().make_model(spec);
-  m->instance = m->factory->create();
-  *out = m.release();
   return LBC_OK;
 }
 
@@ -69,21 +60,12 @@ LBC_API int lbc_model_create(lbc_model** out, const char* scenario, const char* 
     if (!out) return invalid("lbc_model_create: out is NULL");
     *out = nullptr;
     if (!scenario) return invalid("lbc_model_create: scenario is NULL");
-    const labecop::ScenarioInfo* info = registry().find_scenario(scenario);
-    if (!info) {
-      std::vector<std::string> names;
-      for (const auto& s : registry().scenarios()) names.push_back(s.name);
-      std::string msg = std::string("unknown scenario '") + scenario + "'";
-      if (auto guess = labecop::closest_name(scenario, names))
-        msg += "; did you mean '" + *guess + "'?";
-      return set_error(LBC_ENOTFOUND,
-                       msg + " (valid scenarios: " + labecop::join_names(names) + ")");
-    }
+    const labecop::ScenarioInfo& info = scenario_named(scenario);
     labecop::ModelSpec spec;
     spec.scenario = scenario;
-    spec.params = labecop::parse_params_toml(toml_params ? toml_params : "", info->params,
-                                             "params of scenario " + info->name);
-    return make_model(out, std::move(spec));
+    spec.params = labecop::parse_params_toml(toml_params ? toml_params : "", info.params,
+                                             "params of scenario " + info.name);
+    return make_model(out, spec);
   });
 }
 
@@ -93,16 +75,14 @@ LBC_API int lbc_model_create_script(lbc_model** out, const char* script_path,
     if (!out) return invalid("lbc_model_create_script: out is NULL");
     *out = nullptr;
     if (!script_path) return invalid("lbc_model_create_script: script_path is NULL");
-    const labecop::ScriptLoader* loader = registry().script_loader();
-    if (!loader)
-      return set_error(LBC_EUNSUPPORTED, "this build of labecop has no script models (Lua)");
+    const labecop::ScriptLoader& loader = script_loader_or_throw();
     labecop::ModelSpec spec;
     spec.script_path = script_path;
     // Script parameters are free-form: take every key as written.
     spec.params = labecop::parse_free_params_toml(toml_params ? toml_params : "",
                                                   std::string("params of ") + script_path);
-    spec.script_options = labecop::Params{}.resolved(loader->options, "script options");
-    return make_model(out, std::move(spec));
+    spec.script_options = labecop::Params{}.resolved(loader.options, "script options");
+    return make_model(out, spec);
   });
 }
 
@@ -113,19 +93,17 @@ LBC_API int lbc_model_create_script_text(lbc_model** out, const char* script_tex
     *out = nullptr;
     if (!script_text) return invalid("lbc_model_create_script_text: script_text is NULL");
     if (!*script_text) return invalid("lbc_model_create_script_text: script_text is empty");
-    const labecop::ScriptLoader* loader = registry().script_loader();
-    if (!loader)
-      return set_error(LBC_EUNSUPPORTED, "this build of labecop has no script models (Lua)");
+    const labecop::ScriptLoader& loader = script_loader_or_throw();
     labecop::ModelSpec spec;
     spec.script_path = name && *name ? name : "script";
     spec.script_source = script_text;
     spec.params = labecop::parse_free_params_toml(toml_params ? toml_params : "",
                                                   "params of " + spec.script_path);
     spec.script_options =
-        labecop::parse_params_toml(toml_options ? toml_options : "", loader->options,
+        labecop::parse_params_toml(toml_options ? toml_options : "", loader.options,
                                    "options of " + spec.script_path)
-            .resolved(loader->options, "options of " + spec.script_path);
-    return make_model(out, std::move(spec));
+            .resolved(loader.options, "options of " + spec.script_path);
+    return make_model(out, spec);
   });
 }
 

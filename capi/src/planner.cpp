@@ -2,9 +2,8 @@
 #include <cmath>
 #include <memory>
 
-#include "handles.hpp"
-#include "internal.hpp"
-#include "labecop/simulator.hpp"  // RunSeeds
+#include "factories.hpp"
+#include "labecop/config.hpp"
 
 using namespace lbc_detail;
 
@@ -26,25 +25,10 @@ LBC_API int lbc_planner_create(lbc_planner** out, const lbc_model* model, const 
     if (!out) return invalid("lbc_planner_create: out is NULL");
     *out = nullptr;
     if (!model || !solver) return invalid("lbc_planner_create: model or solver is NULL");
-    const labecop::SolverInfo* info = registry().find_solver(solver);
-    if (!info) {
-      std::vector<std::string> names;
-      for (const auto& s : registry().solvers()) names.push_back(s.name);
-      std::string msg = std::string("unknown solver '") + solver + "'";
-      if (auto guess = labecop::closest_name(solver, names))
-        msg += "; did you mean '" + *guess + "'?";
-      return set_error(LBC_ENOTFOUND, msg + " (valid solvers: " + labecop::join_names(names) + ")");
-    }
+    const labecop::SolverInfo& info = solver_named(solver);
     const labecop::Params params = labecop::parse_params_toml(
-        toml_params ? toml_params : "", info->params, "params of solver " + info->name);
-    std::unique_ptr<labecop::Model> instance = model->factory->create();
-    // The same seed streams as a run of the experiment runner with this seed.
-    const labecop::RunSeeds seeds = labecop::RunSeeds::of(seed);
-    std::unique_ptr<labecop::Planner> planner =
-        registry().make_planner(solver, *instance, params, seeds.planner);
-    *out = new lbc_planner{model->factory,
-                           labecop::Agent(std::move(instance), std::move(planner), seeds.filter)};
-    return LBC_OK;
+        toml_params ? toml_params : "", info.params, "params of solver " + info.name);
+    return make_planner(out, *model, info, params, seed);
   });
 }
 

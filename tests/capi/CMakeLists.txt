@@ -15,6 +15,17 @@ target_link_libraries(labecop_c_struct_versions_test PRIVATE labecop::labecop m)
 target_compile_options(labecop_c_struct_versions_test PRIVATE -Wall -Wextra -pedantic)
 add_test(NAME c_struct_versions COMMAND labecop_c_struct_versions_test)
 
+# The typed registry and lbc_params: the same tables, plans and messages as TOML text.
+add_executable(labecop_c_typed_params_test typed_params_test.c)
+set_target_properties(labecop_c_typed_params_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_link_libraries(labecop_c_typed_params_test PRIVATE labecop::labecop m)
+target_compile_options(labecop_c_typed_params_test PRIVATE -Wall -Wextra -pedantic)
+target_compile_definitions(labecop_c_typed_params_test PRIVATE
+                           LABECOP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           $<$<BOOL:${LABECOP_WITH_LUA}>:LABECOP_WITH_LUA=1>)
+add_test(NAME c_typed_params COMMAND labecop_c_typed_params_test)
+
 # The header as strict C99 and as C++, warnings as errors.
 add_executable(labecop_header_c99 header_c99.c)
 set_target_properties(labecop_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

@@ -9,37 +9,37 @@
 
 static int failures = 0;
 
-#define CHECK(cond)                                                        \
-  do {                                                                     \
-    if (!(cond)) {                                                         \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
       fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                          \
-    }                                                                      \
+      ++failures;                                                              \
+    }                                                                          \
   } while (0)
 
 /* The call fails with `code` and leaves a non-empty message. */
-#define CHECK_ERROR(call, want)                                                          \
-  do {                                                                                   \
-    lbc_clear_error();                                                                   \
-    const int status_ = (call);                                                          \
-    if (status_ != (want)) {                                                             \
+#define CHECK_ERROR(call, want)                                                               \
+  do {                                                                                        \
+    lbc_clear_error();                                                                        \
+    const int status_ = (call);                                                               \
+    if (status_ != (want)) {                                                                  \
       fprintf(stderr, "%s:%d: %s returned %s, expected %s (%s)\n", __FILE__, __LINE__, #call, \
-              lbc_status_name(status_), lbc_status_name(want), lbc_last_error()->message); \
-      ++failures;                                                                        \
-    } else if (lbc_last_error()->code != (want) || lbc_last_error()->message[0] == '\0') { \
-      fprintf(stderr, "%s:%d: %s left no message\n", __FILE__, __LINE__, #call);          \
-      ++failures;                                                                        \
-    }                                                                                    \
+              lbc_status_name(status_), lbc_status_name(want), lbc_last_error()->message);    \
+      ++failures;                                                                             \
+    } else if (lbc_last_error()->code != (want) || lbc_last_error()->message[0] == '\0') {    \
+      fprintf(stderr, "%s:%d: %s left no message\n", __FILE__, __LINE__, #call);              \
+      ++failures;                                                                             \
+    }                                                                                         \
   } while (0)
 
-#define CHECK_OK(call)                                                                    \
-  do {                                                                                    \
-    const int status_ = (call);                                                           \
-    if (status_ != LBC_OK) {                                                              \
-      fprintf(stderr, "%s:%d: %s returned %s: %s\n", __FILE__, __LINE__, #call,           \
-              lbc_status_name(status_), lbc_last_error()->message);                       \
-      ++failures;                                                                         \
-    }                                                                                     \
+#define CHECK_OK(call)                                                          \
+  do {                                                                          \
+    const int status_ = (call);                                                 \
+    if (status_ != LBC_OK) {                                                    \
+      fprintf(stderr, "%s:%d: %s returned %s: %s\n", __FILE__, __LINE__, #call, \
+              lbc_status_name(status_), lbc_last_error()->message);             \
+      ++failures;                                                               \
+    }                                                                           \
   } while (0)
 
 static int log_calls = 0;
@@ -393,7 +393,8 @@ static void test_experiment(void) {
   char summary[2048];
   CHECK_ERROR(lbc_experiment_summary_json(e, summary, 10, &needed), LBC_EBUFSIZE);
   CHECK_OK(lbc_experiment_summary_json(e, summary, sizeof summary, NULL));
-  CHECK(strncmp(summary, "{\"model\":\"light_dark_1d\",\"runs\":2,\"seed\":1,\"results\":[", 53) == 0);
+  CHECK(strncmp(summary, "{\"model\":\"light_dark_1d\",\"runs\":2,\"seed\":1,\"results\":[", 53) ==
+        0);
   check_summary_csv(e);
 
   /* A progress callback that returns nonzero cancels. */

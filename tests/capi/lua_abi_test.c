@@ -2,7 +2,6 @@
    same episodes as the native LightDark1D under the labecop solver, and bad or
    runaway scripts as error statuses with file and line (the host carries on). */
 #include <labecop/labecop.h>
-
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,23 +9,22 @@
 
 static int failures = 0;
 
-#define CHECK(cond)                                                              \
-  do {                                                                           \
-    if (!(cond)) {                                                               \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond);   \
-      ++failures;                                                                \
-    }                                                                            \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
+      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                              \
+    }                                                                          \
   } while (0)
 
-#define CHECK_STATUS(call, want)                                                   \
-  do {                                                                             \
-    const int status_ = (call);                                                    \
-    if (status_ != (want)) {                                                       \
-      fprintf(stderr, "%s:%d: %s returned %s (%s), expected %s\n", __FILE__,       \
-              __LINE__, #call, lbc_status_name(status_), lbc_last_error()->message, \
-              lbc_status_name(want));                                              \
-      ++failures;                                                                  \
-    }                                                                              \
+#define CHECK_STATUS(call, want)                                                              \
+  do {                                                                                        \
+    const int status_ = (call);                                                               \
+    if (status_ != (want)) {                                                                  \
+      fprintf(stderr, "%s:%d: %s returned %s (%s), expected %s\n", __FILE__, __LINE__, #call, \
+              lbc_status_name(status_), lbc_last_error()->message, lbc_status_name(want));    \
+      ++failures;                                                                             \
+    }                                                                                         \
   } while (0)
 
 #define CHECK_OK(call) CHECK_STATUS(call, LBC_OK)
@@ -64,7 +62,7 @@ static void test_script_text(void) {
   double s = 0, sn = 0, o = 0, r = 0;
   int terminal = 1;
   CHECK_OK(lbc_model_sample_initial_state(m, rng, &s, 1));
-  CHECK(s == 3.0);  /* params reached the script */
+  CHECK(s == 3.0); /* params reached the script */
   CHECK_OK(lbc_model_step(m, &s, 1, 0, rng, &sn, 1, &o, 1, &r, &terminal));
   CHECK(sn == 4.0 && r == -1.0 && terminal == 0);
 
@@ -109,9 +107,9 @@ static void test_bad_scripts(void) {
   CHECK(lbc_last_error()->line == 3);
   CHECK(strstr(lbc_last_error()->message, "'io.open' is not available") != NULL);
 
-  CHECK_STATUS(lbc_model_create_script_text(&m, "return { state_dim = 1 }", "table.lua", NULL,
-                                            NULL),
-               LBC_ESCRIPT);
+  CHECK_STATUS(
+      lbc_model_create_script_text(&m, "return { state_dim = 1 }", "table.lua", NULL, NULL),
+      LBC_ESCRIPT);
   CHECK(strstr(lbc_last_error()->message, "the model table needs 'obs_dim'") != NULL);
 
   CHECK_STATUS(lbc_model_create_script_text(&m, "local t = {} for i = 1, 1e9 do t[i] = {} end",
@@ -121,8 +119,7 @@ static void test_bad_scripts(void) {
 
   CHECK_STATUS(lbc_model_create_script_text(&m, kScript, "x.lua", NULL, "memory_limit_mb = 0"),
                LBC_ECONFIG);
-  CHECK_STATUS(lbc_model_create_script_text(&m, kScript, "x.lua", NULL, "memory = 5"),
-               LBC_ECONFIG);
+  CHECK_STATUS(lbc_model_create_script_text(&m, kScript, "x.lua", NULL, "memory = 5"), LBC_ECONFIG);
   CHECK_STATUS(lbc_model_create_script_text(&m, NULL, "x.lua", NULL, NULL), LBC_EINVAL);
   CHECK_STATUS(lbc_model_create_script_text(NULL, kScript, "x.lua", NULL, NULL), LBC_EINVAL);
   CHECK(m == NULL);
@@ -158,8 +155,8 @@ static void test_identity_with_native(void) {
     double next[2], obs[2], reward[2];
     for (int k = 0; k < 2; ++k) {
       CHECK_OK(lbc_planner_plan(planners[k], &budget, &action[k]));
-      CHECK_OK(lbc_model_step(models[k], &state[k], 1, action[k], worlds[k], &next[k], 1,
-                              &obs[k], 1, &reward[k], &terminal[k]));
+      CHECK_OK(lbc_model_step(models[k], &state[k], 1, action[k], worlds[k], &next[k], 1, &obs[k],
+                              1, &reward[k], &terminal[k]));
       total[k] += reward[k];
       ++steps[k];
       if (!terminal[k]) CHECK_OK(lbc_planner_update(planners[k], action[k], &obs[k], 1));

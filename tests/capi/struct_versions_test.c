@@ -11,7 +11,7 @@
 #include "frozen_v1.h"
 
 /* Version 1's fields keep their places in today's header (fields only grow at the end). */
-#define SAME_PLACE(T, field)                                                   \
+#define SAME_PLACE(T, field) \
   _Static_assert(offsetof(T##_v1, field) == offsetof(T, field), #T "." #field " moved")
 #define NOT_SMALLER(T) _Static_assert(sizeof(T##_v1) <= sizeof(T), #T " shrank")
 
@@ -74,10 +74,10 @@ NOT_SMALLER(lbc_result_row);
 enum { kCanary = 0xAB, kTail = 32 };
 
 /* A version-1 struct followed by bytes the library must never touch. */
-#define BOXED(T)                  \
-  struct {                        \
-    T##_v1 v;                     \
-    unsigned char tail[kTail];    \
+#define BOXED(T)               \
+  struct {                     \
+    T##_v1 v;                  \
+    unsigned char tail[kTail]; \
   }
 
 static int untouched(const unsigned char* bytes, size_t n) {
@@ -135,8 +135,7 @@ static void test_init_functions(void) {
   /* A size that ends between the fields of version 1 is older than any version. */
   const size_t between = offsetof(lbc_budget, steps_left);
   CHECK_FAILS_WITH(lbc_budget_init((lbc_budget*)buf, between), LBC_EINVAL,
-                   older_message("lbc_budget_init", "lbc_budget", between,
-                                 sizeof(lbc_budget_v1)));
+                   older_message("lbc_budget_init", "lbc_budget", between, sizeof(lbc_budget_v1)));
   CHECK(untouched(buf, sizeof buf));
   CHECK_FAILS_WITH(lbc_model_info_init(NULL, sizeof(lbc_model_info)), LBC_EINVAL,
                    "lbc_model_info_init: the struct is NULL");
@@ -157,9 +156,9 @@ static void test_model_info(const lbc_model* m) {
                    newer_message("lbc_model_get_info", "lbc_model_info",
                                  sizeof(lbc_model_info) + 16, sizeof(lbc_model_info)));
   box.v.struct_size = 0; /* never initialised */
-  CHECK_FAILS_WITH(lbc_model_get_info(m, (lbc_model_info*)&box.v), LBC_EINVAL,
-                   older_message("lbc_model_get_info", "lbc_model_info", 0,
-                                 sizeof(lbc_model_info_v1)));
+  CHECK_FAILS_WITH(
+      lbc_model_get_info(m, (lbc_model_info*)&box.v), LBC_EINVAL,
+      older_message("lbc_model_get_info", "lbc_model_info", 0, sizeof(lbc_model_info_v1)));
 }
 
 /* Plans one step with a version-1 budget and reads version-1 statistics and
@@ -184,9 +183,9 @@ static void test_planner_structs(const lbc_model* m) {
   CHECK(a_old == a_new);
 
   budget.struct_size = (uint32_t)(sizeof(lbc_budget) + 8);
-  CHECK_FAILS_WITH(lbc_planner_plan(q, &budget, &a_new), LBC_EINVAL,
-                   newer_message("lbc_planner_plan", "lbc_budget", sizeof(lbc_budget) + 8,
-                                 sizeof(lbc_budget)));
+  CHECK_FAILS_WITH(
+      lbc_planner_plan(q, &budget, &a_new), LBC_EINVAL,
+      newer_message("lbc_planner_plan", "lbc_budget", sizeof(lbc_budget) + 8, sizeof(lbc_budget)));
 
   BOXED(lbc_plan_stats) stats;
   memset(&stats, kCanary, sizeof stats);

@@ -174,6 +174,19 @@ ExperimentPlan load_experiment(const Registry& registry, const ConfigInput& inpu
 Params parse_params_toml(const std::string& text, const ParamTable& table,
                          const std::string& where);
 
+// A parameter given as a typed value rather than TOML text (the C ABI's
+// lbc_params); `origin` is what its errors cite ("lbc_params_set_real c").
+struct TypedParam {
+  std::string name;  // dotted for nested tables: "discretisation.width"
+  ParamValue value;
+  std::string origin;
+};
+
+// Checks typed values against `table` as parse_params_toml checks text: the
+// same rules and messages, each cited at its origin instead of a line.
+Params check_typed_params(const std::vector<TypedParam>& given, const ParamTable& table,
+                          const std::string& where);
+
 // As parse_params_toml for free-form parameters (script models): every key is
 // taken, with numbers, booleans, strings and arrays of numbers as values.
 Params parse_free_params_toml(const std::string& text, const std::string& where);
