@@ -22,4 +22,7 @@ target_link_libraries(labecop-cli PRIVATE labecop::labecop labecop_warnings CLI1
                                           nlohmann_json::nlohmann_json)
 target_compile_features(labecop-cli PRIVATE cxx_std_20)
 include(GNUInstallDirs)
+# The installed CLI finds liblabecop relative to itself, wherever the prefix is.
+file(RELATIVE_PATH cli_to_libdir /prefix/${CMAKE_INSTALL_BINDIR} /prefix/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(labecop-cli PROPERTIES INSTALL_RPATH "$ORIGIN/${cli_to_libdir}")
 install(TARGETS labecop-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
