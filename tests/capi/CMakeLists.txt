@@ -44,6 +44,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME c_exports_only_lbc
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.py
                    $<TARGET_FILE:labecop>)
+  # labecop.h, docs/c-api.md's function list, labecop.map and the exports agree.
+  add_test(NAME c_api_lists_agree
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_api_lists.py
+                   ${CMAKE_SOURCE_DIR}/capi/include/labecop/labecop.h
+                   ${CMAKE_SOURCE_DIR}/docs/c-api.md ${CMAKE_SOURCE_DIR}/capi/labecop.map
+                   $<TARGET_FILE:labecop>)
 endif()
 
 # The shipped C example plans a whole LightDark1D episode.
