@@ -177,7 +177,7 @@ LBC_API int lbc_registry_find(int kind, const char* name, size_t* index);
 typedef struct lbc_registry_entry {
   uint32_t struct_size; /* sizeof(lbc_registry_entry), set by lbc_registry_entry_init */
   const char* name;     /* "labecop", "light_dark_1d", "script" */
-  const char* doc;      /* one line */
+  const char* doc;      /* a one-line description */
   size_t num_params;    /* parameter indices are 0 .. num_params-1 */
 } lbc_registry_entry;
 
@@ -193,24 +193,24 @@ typedef struct lbc_param_info {
   const char* name;     /* dotted for nested tables: "discretisation.width" */
   const char* doc;
   int type;             /* an LBC_PARAM_* value */
-  double min;           /* inclusive bounds of REAL, INTEGER and REAL_LIST values;  */
+  double min;           /* inclusive bounds of REAL, INTEGER and REAL_LIST values; */
   double max;           /* -INFINITY / INFINITY when unbounded or not numeric */
-  double default_real;          /* the default of a REAL (may be infinite) */
-  int64_t default_integer;      /* ... of an INTEGER */
-  int default_boolean;          /* ... of a BOOLEAN (0 or 1) */
-  const char* default_string;   /* ... of a STRING; NULL for the other types */
-  const double* default_list;   /* ... of a REAL_LIST (default_list_len values); else NULL */
+  double default_real;  /* the default of a REAL (may be infinite) */
+  int64_t default_integer;    /* ... of an INTEGER */
+  int default_boolean;        /* ... of a BOOLEAN (0 or 1) */
+  const char* default_string; /* ... of a STRING; NULL for the other types */
+  const double* default_list; /* ... of a REAL_LIST (default_list_len values); else NULL */
   size_t default_list_len;
-  const char* const* choices;   /* the words a STRING allows (num_choices of them);
-                                   NULL when any string goes */
+  const char* const* choices; /* the words a STRING allows (num_choices of them);
+                                 NULL when any string goes */
   size_t num_choices;
-  const char* default_text;     /* the default as TOML text: "20.0", "\"grid\"", "[1.0]" */
+  const char* default_text; /* the default as TOML text: "20.0", "\"grid\"", "[1.0]" */
 } lbc_param_info;
 
 LBC_API int lbc_param_info_init(lbc_param_info* param, size_t size);
 
 /* Parameter param of entry index of kind, in the order `labecop-cli list`
-   shows them. Errors: LBC_EINVAL (bad kind, an index out of range, param NULL
+   shows them. Errors: LBC_EINVAL (bad kind, an index out of range, info NULL
    or not initialised). */
 LBC_API int lbc_registry_get_param(int kind, size_t index, size_t param, lbc_param_info* info);
 
