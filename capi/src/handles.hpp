@@ -30,9 +30,14 @@ struct lbc_model {
 
 struct lbc_planner {
   // Keeps the model's code (a script, its interpreter) alive while the agent
-  // uses the instance made from it.
+  // uses the instance made from it; each lbc_planner_reset makes a new one.
   std::shared_ptr<const labecop::ModelFactory> factory;
   labecop::Agent agent;  // this planner's own model instance, solver and belief
+  // What lbc_planner_reset builds the solver again from.
+  std::string solver;
+  labecop::Params params;
+  std::uint64_t planner_seed = 0;  // RunSeeds::planner of the caller's seed
+  std::uint64_t resets = 0;        // lbc_planner_reset calls so far
 };
 
 struct lbc_experiment {

@@ -43,7 +43,8 @@ LBC_API int lbc_planner_create(lbc_planner** out, const lbc_model* model, const 
     std::unique_ptr<labecop::Planner> planner =
         registry().make_planner(solver, *instance, params, seeds.planner);
     *out = new lbc_planner{model->factory,
-                           labecop::Agent(std::move(instance), std::move(planner), seeds.filter)};
+                           labecop::Agent(std::move(instance), std::move(planner), seeds.filter),
+                           solver, params, seeds.planner};
     return LBC_OK;
   });
 }
@@ -54,7 +55,19 @@ LBC_API int lbc_planner_reset(lbc_planner* planner, size_t n_particles) {
   return guard([&] {
     if (!planner) return invalid("lbc_planner_reset: planner is NULL");
     if (n_particles == 0) return invalid("lbc_planner_reset: n_particles must be at least 1");
-    planner->agent.reset(n_particles);
+    // A fresh model instance and solver for every run, as the experiment
+    // runner gives each run: nothing a script keeps in its globals reaches the
+    // next run. The first run draws from the seed's planner stream, as a
+    // runner run with that seed does; run k > 0 from a stream derived from it
+    // and k, so runs on one planner share no random numbers.
+    std::unique_ptr<labecop::Model> instance = planner->factory->create();
+    const std::uint64_t seed = planner->resets == 0
+                                   ? planner->planner_seed
+                                   : labecop::derive_seed(planner->planner_seed, planner->resets);
+    std::unique_ptr<labecop::Planner> solver =
+        registry().make_planner(planner->solver, *instance, planner->params, seed);
+    ++planner->resets;
+    planner->agent.reset(n_particles, std::move(instance), std::move(solver));
     return LBC_OK;
   });
 }

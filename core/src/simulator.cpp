@@ -26,26 +26,31 @@ std::vector<double> belief_sample(const ParticleBelief& belief, std::size_t rows
 
 RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& options,
                        std::uint64_t run_seed) {
+  return simulate_run(model, model, planner, options, run_seed);
+}
+
+RunResult simulate_run(const Model& world, const Model& agent_model, Planner& planner,
+                       const SimOptions& options, std::uint64_t run_seed) {
   const RunSeeds seeds = RunSeeds::of(run_seed);
   Rng world_rng(seeds.world);
   RunResult result;
-  result.action_counts.assign(static_cast<std::size_t>(model.num_actions()), 0);
-  const int max_steps = options.max_steps > 0 ? options.max_steps : model.max_steps();
+  result.action_counts.assign(static_cast<std::size_t>(world.num_actions()), 0);
+  const int max_steps = options.max_steps > 0 ? options.max_steps : world.max_steps();
 
-  std::vector<double> state(static_cast<std::size_t>(model.state_dim()));
+  std::vector<double> state(static_cast<std::size_t>(world.state_dim()));
   std::vector<double> next_state(state.size());
-  std::vector<double> obs(static_cast<std::size_t>(model.obs_dim()));
+  std::vector<double> obs(static_cast<std::size_t>(world.obs_dim()));
   std::vector<double> episodes_per_step;
   double plan_time = 0.0, discount = 1.0;
 
   try {
-    Agent agent(model, planner, seeds.filter, max_steps, options.max_proposal_factor);
+    Agent agent(agent_model, planner, seeds.filter, max_steps, options.max_proposal_factor);
     agent.reset(options.particles);
-    model.sample_initial_state(world_rng, state);
+    world.sample_initial_state(world_rng, state);
     result.terminal_reason = "max_steps";
-    if (model.is_terminal(state)) result.terminal_reason = "terminal";
+    if (world.is_terminal(state)) result.terminal_reason = "terminal";
 
-    for (int t = 0; t < max_steps && !model.is_terminal(state); ++t) {
+    for (int t = 0; t < max_steps && !world.is_terminal(state); ++t) {
       const int action = agent.plan(options.budget, max_steps - t);
       const PlanStats& stats = agent.last_stats();
       plan_time += stats.plan_time_s;
@@ -59,12 +64,12 @@ RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& o
         record.belief_sample = belief_sample(agent.belief(), options.trace_particles);
       }
 
-      const StepResult step = model.step(state, action, world_rng, next_state, obs);
+      const StepResult step = world.step(state, action, world_rng, next_state, obs);
       if (!std::isfinite(step.reward))
-        throw Error(ErrorCode::model, "model '" + model.name() + "' returned a non-finite reward");
+        throw Error(ErrorCode::model, "model '" + world.name() + "' returned a non-finite reward");
       result.discounted_return += discount * step.reward;
       result.undiscounted_return += step.reward;
-      discount *= model.discount();
+      discount *= world.discount();
       ++result.action_counts[static_cast<std::size_t>(action)];
       result.final_reward = step.reward;
       ++result.steps;

@@ -35,6 +35,10 @@ class Agent {
   // Starts a run: resets the planner and draws `particles` samples of the
   // initial belief. The filter's stream continues; it is not reseeded.
   void reset(std::size_t particles);
+  // As above on a fresh model instance and a planner built on it, which the
+  // agent owns from now on in place of the ones it had, so nothing a model
+  // keeps between calls (a script's globals) reaches the new run.
+  void reset(std::size_t particles, std::unique_ptr<Model> model, std::unique_ptr<Planner> planner);
 
   // Replaces the belief (the planner is not reset and the step count is
   // kept). Without a filter yet, one is made for as many particles.
@@ -50,9 +54,9 @@ class Agent {
   // episode is over, so neither is updated (the step is still counted).
   const SirReport& update(int action, std::span<const double> o, bool terminal = false);
 
-  const Model& model() const { return model_; }
-  const Planner& planner() const { return planner_; }
-  const PlanStats& last_stats() const { return planner_.last_stats(); }
+  const Model& model() const { return *model_; }
+  const Planner& planner() const { return *planner_; }
+  const PlanStats& last_stats() const { return planner_->last_stats(); }
   bool has_belief() const { return has_belief_; }
   const ParticleBelief& belief() const { return belief_; }
   const SirReport& last_report() const { return last_report_; }
@@ -64,8 +68,8 @@ class Agent {
 
   std::unique_ptr<Model> owned_model_;  // declared first: destroyed after the planner
   std::unique_ptr<Planner> owned_planner_;
-  const Model& model_;
-  Planner& planner_;
+  const Model* model_;  // never null; pointers, so that reset can replace them
+  Planner* planner_;
   int horizon_;
   double max_proposal_factor_;
   Rng filter_rng_;

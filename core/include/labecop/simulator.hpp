@@ -63,8 +63,15 @@ struct RunSeeds {
   }
 };
 
-// Simulates one run of `model` with `planner` (created with RunSeeds::planner).
-// Model errors inside the run are caught and reported in the result.
+// Simulates one run: `world` plays the real system, and the agent plans with
+// `planner` (built on `agent_model`, with RunSeeds::planner) and filters its
+// belief with `agent_model`. Two instances of one factory keep what a
+// stateful model (a script's globals) does on one side from reaching the
+// other. Model errors inside the run are caught and reported in the result.
+RunResult simulate_run(const Model& world, const Model& agent_model, Planner& planner,
+                       const SimOptions& options, std::uint64_t run_seed);
+
+// As above with one instance for both sides (`planner` built on `model`).
 RunResult simulate_run(const Model& model, Planner& planner, const SimOptions& options,
                        std::uint64_t run_seed);
 

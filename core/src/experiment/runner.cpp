@@ -149,15 +149,24 @@ std::int64_t thread_count(const ExperimentSettings& settings, std::size_t tasks)
                                 std::min<std::int64_t>(threads, static_cast<std::int64_t>(tasks)));
 }
 
-// One run of the task, with a fresh planner: its seed is part of the run's
-// seed, so the result does not depend on which worker ran it or what it ran
-// before. Errors are recorded in the run, not thrown.
-RunRecord execute(const Registry& registry, const ExperimentPlan& plan, const Task& task,
-                  const ModelFactory& factory, std::unique_ptr<Model>& model,
-                  const RunOptions& options, bool record_trace) {
+// A finished run and its trace records (empty without a trace).
+struct FinishedRun {
+  RunRecord record;
+  std::string trace_text;
+};
+
+// One run of the task on fresh model instances made by the point's factory,
+// one for the world and one for the planner and its belief, with a fresh
+// planner whose seed is part of the run's seed: nothing a model keeps (a
+// script's globals) carries over from another run or between the two sides,
+// so the result does not depend on which worker ran it or what it ran before
+// (docs/toml-reference.md, "threads"). Errors are recorded in the run, not thrown.
+FinishedRun execute(const Registry& registry, const ExperimentPlan& plan, const Task& task,
+                    const ModelFactory& factory, const RunOptions& options, bool record_trace) {
   const ExperimentConfig& c = plan.points[task.point];
   const SolverEntry& s = c.solvers[task.solver];
-  RunRecord rec;
+  FinishedRun out;
+  RunRecord& rec = out.record;
   rec.point = task.point;
   rec.point_label = c.point_label();
   rec.sweep_json = sweep_json_of(c);
@@ -167,21 +176,25 @@ RunRecord execute(const Registry& registry, const ExperimentPlan& plan, const Ta
   rec.run = task.run;
   rec.seed = derive_seed(c.experiment.seed, static_cast<std::uint64_t>(task.run));
   try {
-    if (!model) model = factory.create();
+    const std::unique_ptr<Model> world = factory.create();
+    const std::unique_ptr<Model> agent_model = factory.create();
     const std::unique_ptr<Planner> planner =
-        registry.make_planner(s.name, *model, s.params, RunSeeds::of(rec.seed).planner);
+        registry.make_planner(s.name, *agent_model, s.params, RunSeeds::of(rec.seed).planner);
     SimOptions sim;
     sim.budget = Budget{c.planning.time_s, c.planning.episodes};
     sim.particles = static_cast<std::size_t>(c.planning.particles);
     sim.max_steps = static_cast<int>(c.experiment.max_steps);
     sim.record_trace = record_trace;
     sim.trace_particles = options.trace_particles;
-    rec.result = simulate_run(*model, *planner, sim, rec.seed);
+    rec.result = simulate_run(*world, *agent_model, *planner, sim, rec.seed);
+    if (record_trace) out.trace_text = trace_records_json(*world, rec);
   } catch (const std::exception& e) {
     rec.result.terminal_reason = "error";
     rec.result.error = e.what();
   }
-  return rec;
+  rec.result.trace.clear();
+  rec.result.trace.shrink_to_fit();
+  return out;
 }
 
 // What the workers share once a run is done: the files, the counts, the
@@ -300,25 +313,18 @@ void Session::report(const Progress& progress) {
   if (!keep_going) stop_ = true;
 }
 
-// Takes tasks until none is left or the session stops. Each worker keeps its
-// own model instance per point (a model is used by one thread at a time).
+// Takes tasks until none is left or the session stops.
 void work(const Registry& registry, const ExperimentPlan& plan, const RunOptions& options,
           const std::vector<std::shared_ptr<const ModelFactory>>& factories,
           const std::vector<Task>& tasks, std::atomic<std::size_t>& next, bool trace,
           Session& session) {
-  std::vector<std::unique_ptr<Model>> models(plan.points.size());
   for (;;) {
     if (session.cancelled()) return;
     const std::size_t k = next.fetch_add(1);
     if (k >= tasks.size()) return;
     const Task& task = tasks[k];
-    RunRecord rec =
-        execute(registry, plan, task, *factories[task.point], models[task.point], options, trace);
-    std::string trace_text;
-    if (trace && models[task.point]) trace_text = trace_records_json(*models[task.point], rec);
-    rec.result.trace.clear();
-    rec.result.trace.shrink_to_fit();
-    if (!session.finish(std::move(rec), trace_text)) return;
+    FinishedRun run = execute(registry, plan, task, *factories[task.point], options, trace);
+    if (!session.finish(std::move(run.record), run.trace_text)) return;
   }
 }
 
