@@ -9,88 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "experiment_fixture.hpp"
 #include "labecop/csv.hpp"
 #include "labecop/error.hpp"
 #include "labecop/json_text.hpp"
-#include "test_planners.hpp"
 
 using namespace labecop;
-namespace fs = std::filesystem;
-
-namespace {
-
-const char* kExperiment = R"(
-[model]
-scenario = "light_dark_1d"
-
-[[solver]]
-name = "random"
-label = "a"
-
-[[solver]]
-name = "random"
-label = "b"
-k = 7
-
-[planning]
-time_s = 0
-episodes = 20
-particles = 200
-
-[experiment]
-runs = 8
-seed = 11
-max_steps = 12
-)";
-
-class ExperimentTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("labecop_experiment_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    path_ = (dir_ / "e.toml").string();
-    std::ofstream(path_) << kExperiment;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  ExperimentPlan plan(std::vector<std::string> sets = {}) {
-    std::vector<Override> overrides;
-    for (const auto& s : sets) overrides.push_back(parse_override(s));
-    return load_experiment(registry_, {path_, std::nullopt, overrides});
-  }
-
-  static std::vector<std::string> lines_of(const std::string& path) {
-    std::ifstream in(path);
-    std::vector<std::string> out;
-    for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-  }
-
-  fs::path dir_;
-  std::string path_;
-  Registry registry_ = test_support::test_registry();
-};
-
-void expect_same_runs(const ExperimentResult& x, const ExperimentResult& y) {
-  ASSERT_EQ(x.runs.size(), y.runs.size());
-  for (std::size_t i = 0; i < x.runs.size(); ++i) {
-    const RunRecord& a = x.runs[i];
-    const RunRecord& b = y.runs[i];
-    EXPECT_EQ(a.solver_label, b.solver_label);
-    EXPECT_EQ(a.run, b.run);
-    EXPECT_EQ(a.seed, b.seed);
-    EXPECT_EQ(a.result.discounted_return, b.result.discounted_return) << a.solver_label << a.run;
-    EXPECT_EQ(a.result.undiscounted_return, b.result.undiscounted_return);
-    EXPECT_EQ(a.result.steps, b.result.steps);
-    EXPECT_EQ(a.result.mean_episodes, b.result.mean_episodes);
-    EXPECT_EQ(a.result.terminal_reason, b.result.terminal_reason);
-  }
-}
-
-}  // namespace
+using labecop::test_support::expect_same_runs;
+using labecop::test_support::ExperimentTest;
 
 TEST(SampleStats, CiIsHalfWidthOfNormalInterval) {
   const std::vector<double> v = {1.0, 2.0, 3.0, 4.0};
@@ -214,48 +140,6 @@ TEST_F(ExperimentTest, JsonLinesRecordsParse) {
   EXPECT_EQ(summary.at("results").size(), 2u);
   EXPECT_FALSE(summary.at("cancelled").get<bool>());
   (void)r;
-}
-
-TEST_F(ExperimentTest, ResumeSkipsFinishedRuns) {
-  for (const char* ext : {"jsonl", "csv"}) {
-    const std::string out = (dir_ / (std::string("resume.") + ext)).string();
-    const std::string set_out = "experiment.output=\"" + out + "\"";
-    RunOptions resume;
-    resume.resume = true;
-    const ExperimentResult first =
-        run_experiment(registry_, plan({set_out, "experiment.runs=3"}), resume);
-    EXPECT_EQ(first.new_runs, 6);
-    EXPECT_EQ(first.resumed_runs, 0);
-    const ExperimentResult second = run_experiment(
-        registry_, plan({set_out, "experiment.runs=8", "experiment.threads=2"}), resume);
-    EXPECT_EQ(second.resumed_runs, 6) << ext;
-    EXPECT_EQ(second.new_runs, 10) << ext;
-    const ExperimentResult third = run_experiment(registry_, plan({set_out}), resume);
-    EXPECT_EQ(third.new_runs, 0) << ext;
-    EXPECT_EQ(third.resumed_runs, 16) << ext;
-
-    // Read back, the file holds each run once, and the summary over resumed
-    // runs equals that of one uninterrupted experiment.
-    const ResultFileContents contents = read_result_file(out);
-    EXPECT_EQ(contents.runs.size(), 16u) << ext;
-    for (const RunRecord& rec : contents.runs) {
-      const RunRecord* same = nullptr;
-      for (const RunRecord& t : third.runs)
-        if (t.solver_label == rec.solver_label && t.run == rec.run) same = &t;
-      ASSERT_NE(same, nullptr);
-      EXPECT_EQ(rec.result.action_counts, same->result.action_counts) << ext;
-      EXPECT_EQ(rec.result.final_reward, same->result.final_reward) << ext;
-    }
-    ASSERT_EQ(third.summaries[0].actions_per_run.size(), 5u);
-    const ExperimentResult fresh = run_experiment(registry_, plan(), {});
-    expect_same_runs(third, fresh);
-    ASSERT_EQ(third.summaries.size(), 2u);
-    EXPECT_DOUBLE_EQ(third.summaries[0].mean, fresh.summaries[0].mean) << ext;
-    EXPECT_DOUBLE_EQ(third.summaries[1].ci95, fresh.summaries[1].ci95) << ext;
-
-    // Another configuration may not add to this file.
-    EXPECT_THROW(run_experiment(registry_, plan({set_out, "experiment.seed=12"}), resume), Error);
-  }
 }
 
 TEST_F(ExperimentTest, FailedRunsAreRecordedAndReported) {

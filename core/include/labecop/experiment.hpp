@@ -118,11 +118,18 @@ std::string summary_csv(std::span<const SolverSummary> rows);
 // The JSON Lines record of one run ({"type":"run", ...}).
 std::string run_record_json(const RunRecord& record);
 
-// The runs already in a result file (JSON Lines or CSV, by extension), and the
-// configuration fingerprint of its first meta record ("" when there is none).
+// The runs already in a result file (JSON Lines or CSV, by extension) and
+// the configuration fingerprints of its meta records. A record is finished
+// when its newline is written: a last line without one was cut short by a
+// kill, however complete it looks, and is not read (--resume removes it and
+// runs it again). Any other malformed line throws Error(io).
 struct ResultFileContents {
   std::vector<RunRecord> runs;
-  std::string fingerprint;
+  std::string fingerprint;                // of the first meta record ("" when there is none)
+  std::vector<std::string> fingerprints;  // the distinct ones of all meta records, in order
+  // The line of the first run record that follows no meta record with a
+  // fingerprint (0: none): which configuration wrote it cannot be told.
+  int first_unattributed_line = 0;
 };
 ResultFileContents read_result_file(const std::string& path);
 

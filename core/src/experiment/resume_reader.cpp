@@ -1,6 +1,7 @@
 // Reading a result file back for --resume: the runs it holds and the
-// fingerprint of the configuration that wrote it. A last line cut short by a
-// kill is skipped; a malformed line anywhere else is an error.
+// fingerprints of the configurations that wrote them. A last line cut short by
+// a kill is skipped; a malformed line anywhere else is an error.
+#include <algorithm>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -116,8 +117,34 @@ RunRecord record_from_csv(std::map<std::string, std::string>& row) {
   return r;
 }
 
-// Reads the file line by line; `on_line(line, last)` handles one non-empty
-// line, `last` telling whether nothing follows it (so it may be torn).
+// Which configuration wrote each run record: the one of the latest meta
+// record before it.
+class Attribution {
+ public:
+  explicit Attribution(ResultFileContents& out) : out_(out) {}
+
+  void meta(const nlohmann::json& record) {
+    current_ = fingerprint_of(record);
+    if (out_.fingerprints.empty()) out_.fingerprint = current_;
+    if (!current_.empty() && std::find(out_.fingerprints.begin(), out_.fingerprints.end(),
+                                       current_) == out_.fingerprints.end())
+      out_.fingerprints.push_back(current_);
+  }
+
+  void run(RunRecord record, int line_no) {
+    if (current_.empty() && out_.first_unattributed_line == 0)
+      out_.first_unattributed_line = line_no;
+    out_.runs.push_back(std::move(record));
+  }
+
+ private:
+  ResultFileContents& out_;
+  std::string current_;
+};
+
+// Hands `on_line(line, line_no)` each non-empty finished line of the file. The
+// writer flushes a record with its newline (result_writer.hpp), so a last
+// line without one is torn and skipped, as drop_torn_last_line cuts it off.
 template <class OnLine>
 void for_each_line(const std::string& path, OnLine&& on_line) {
   std::ifstream in(path, std::ios::binary);
@@ -126,56 +153,54 @@ void for_each_line(const std::string& path, OnLine&& on_line) {
   int line_no = 0;
   while (std::getline(in, line)) {
     ++line_no;
+    if (in.eof()) break;  // no newline after it
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    if (!in.good() && !in.eof()) break;
-    if (!on_line(line, line_no, in.peek() == EOF)) break;
+    if (!line.empty()) on_line(line, line_no);
   }
+  if (in.bad()) throw Error(ErrorCode::io, "reading the result file '" + path + "' failed", path);
+}
+
+Error malformed(const std::string& path, const char* what, int line_no) {
+  return Error(ErrorCode::io,
+               "the result file '" + path + "' has a malformed " + what +
+                   "; repair or delete that line, or use a new --out file",
+               path, line_no, 1);
 }
 
 void read_jsonl(const std::string& path, ResultFileContents& out) {
-  for_each_line(path, [&](const std::string& line, int line_no, bool last) {
+  Attribution attribution(out);
+  for_each_line(path, [&](const std::string& line, int line_no) {
     const nlohmann::json v = nlohmann::json::parse(line, nullptr, false);
-    if (v.is_discarded()) {
-      if (last) return false;  // a last line cut short by a kill
-      throw Error(ErrorCode::io, "the result file '" + path + "' has a malformed record", path,
-                  line_no, 1);
-    }
-    const auto type = v.is_object() ? v.find("type") : v.end();
+    if (v.is_discarded() || !v.is_object()) throw malformed(path, "record", line_no);
+    const auto type = v.find("type");
     const std::string t = type != v.end() && type->is_string() ? type->get<std::string>() : "";
     if (t == "run")
-      out.runs.push_back(record_from_json(v));
-    else if (t == "meta" && out.fingerprint.empty())
-      out.fingerprint = fingerprint_of(v);
-    return true;
+      attribution.run(record_from_json(v), line_no);
+    else if (t == "meta")
+      attribution.meta(v);
   });
 }
 
 void read_csv(const std::string& path, ResultFileContents& out) {
+  Attribution attribution(out);
   std::vector<std::string> header;
-  for_each_line(path, [&](const std::string& line, int line_no, bool last) {
+  for_each_line(path, [&](const std::string& line, int line_no) {
     if (line.rfind("# meta ", 0) == 0) {
-      if (out.fingerprint.empty()) {
-        const nlohmann::json v = nlohmann::json::parse(line.substr(7), nullptr, false);
-        if (v.is_object()) out.fingerprint = fingerprint_of(v);
-      }
-      return true;
+      const nlohmann::json v = nlohmann::json::parse(line.substr(7), nullptr, false);
+      if (!v.is_object()) throw malformed(path, "meta record", line_no);
+      attribution.meta(v);
+      return;
     }
-    if (line[0] == '#') return true;
+    if (line[0] == '#') return;
     const auto fields = csv_split(line);
     if (header.empty()) {
       header = fields;
-      return true;
+      return;
     }
-    if (fields.size() != header.size()) {
-      if (last) return false;
-      throw Error(ErrorCode::io, "the result file '" + path + "' has a malformed row", path,
-                  line_no, 1);
-    }
+    if (fields.size() != header.size()) throw malformed(path, "row", line_no);
     std::map<std::string, std::string> row;
     for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = fields[i];
-    out.runs.push_back(record_from_csv(row));
-    return true;
+    attribution.run(record_from_csv(row), line_no);
   });
 }
 

@@ -80,6 +80,27 @@ struct Resumed {
   std::vector<RunRecord> kept;  // of this plan's points and selected solvers, for the summary
 };
 
+// Refuses a file whose runs may come from another configuration: one whose
+// meta records carry another fingerprint, or a run record that follows no
+// meta record (docs/toml-reference.md, "Resume").
+void check_fingerprints(const ResultFileContents& previous, const std::string& output,
+                        const std::string& fingerprint) {
+  for (const std::string& other : previous.fingerprints)
+    if (other != fingerprint)
+      throw Error(ErrorCode::config,
+                  "--resume: '" + output +
+                      "' was written by a different configuration "
+                      "(only runs, threads and output may change); choose another --out",
+                  output);
+  if (previous.first_unattributed_line > 0)
+    throw Error(ErrorCode::config,
+                "--resume: '" + output + "' line " +
+                    std::to_string(previous.first_unattributed_line) +
+                    ": a run record with no meta record before it: cannot tell which "
+                    "configuration wrote it; use a new --out file or delete this one",
+                output, previous.first_unattributed_line);
+}
+
 // The runs already in the output file, when resuming one written by the same
 // configuration.
 Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options,
@@ -89,12 +110,7 @@ Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options,
   std::error_code ec;
   if (!options.resume || output.empty() || !fs::exists(output, ec)) return out;
   ResultFileContents previous = read_result_file(output);
-  if (!previous.fingerprint.empty() && previous.fingerprint != fingerprint)
-    throw Error(ErrorCode::config,
-                "--resume: '" + output +
-                    "' was written by a different configuration "
-                    "(only runs, threads and output may change); choose another --out",
-                output);
+  check_fingerprints(previous, output, fingerprint);
   for (auto& r : previous.runs) {
     if (r.failed()) continue;  // failed runs are run again
     out.done.insert({r.point_label, r.solver_label, r.run});
