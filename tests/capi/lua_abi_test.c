@@ -180,10 +180,85 @@ static void test_identity_with_native(void) {
   lbc_model_free(native);
 }
 
+/* The particles of the planner's belief, sorted: 1..n when the planner's model
+   instance is fresh (counting_global.lua's initial state is its call count). */
+static int compare_doubles(const void* a, const void* b) {
+  const double x = *(const double*)a, y = *(const double*)b;
+  return (x > y) - (x < y);
+}
+
+static void check_fresh_belief(const lbc_planner* p, size_t n) {
+  double states[8];
+  size_t got = 0;
+  CHECK_OK(lbc_planner_belief_particles(p, states, 8, NULL, 0, &got));
+  CHECK(got == n);
+  qsort(states, got, sizeof states[0], compare_doubles);
+  for (size_t i = 0; i < got && i < 8; ++i) {
+    if (states[i] != (double)(i + 1))
+      fprintf(stderr, "particle %zu is %g, expected %zu\n", i, states[i], i + 1);
+    CHECK(states[i] == (double)(i + 1));
+  }
+}
+
+/* The root estimates after planning once with 30 episodes from the current belief. */
+static void plan_root_q(lbc_planner* p, double* root_q) {
+  lbc_budget budget;
+  CHECK_OK(lbc_budget_init(&budget, sizeof budget));
+  budget.episodes = 30;
+  int action = -1;
+  CHECK_OK(lbc_planner_plan(p, &budget, &action));
+  lbc_plan_stats stats;
+  CHECK_OK(lbc_plan_stats_init(&stats, sizeof stats));
+  CHECK_OK(lbc_planner_get_stats(p, &stats, root_q, NULL, 2));
+}
+
+/* lbc_planner_reset starts each run on a fresh model instance for the planner,
+   as the experiment runner does: what a script counts in a global during one
+   run does not reach the next, nor the lbc_model's own instance. */
+static void test_reset_isolates_runs(void) {
+  char path[1024];
+  snprintf(path, sizeof path, "%s/tests/lua/scripts/counting_global.lua", LABECOP_SOURCE_DIR);
+  lbc_model* m = NULL;
+  CHECK_OK(lbc_model_create_script(&m, path, NULL));
+  if (!m) return;
+  lbc_planner* used = NULL;
+  lbc_planner* idle = NULL;
+  CHECK_OK(lbc_planner_create(&used, m, "pomcpow", NULL, 21));
+  CHECK_OK(lbc_planner_create(&idle, m, "pomcpow", NULL, 21));
+  if (!used || !idle) return;
+  double q_used[2], q_idle[2];
+  CHECK_OK(lbc_planner_reset(used, 6));
+  check_fresh_belief(used, 6);
+  plan_root_q(used, q_used); /* many counted calls in the planner's instance */
+  const double obs = 2.0;
+  CHECK_OK(lbc_planner_update(used, 0, &obs, 1));
+  CHECK_OK(lbc_planner_reset(used, 6));
+  check_fresh_belief(used, 6);
+
+  /* A planner reset twice without running in between plans its second run the
+     same: the first run left nothing behind. */
+  CHECK_OK(lbc_planner_reset(idle, 6));
+  CHECK_OK(lbc_planner_reset(idle, 6));
+  plan_root_q(used, q_used);
+  plan_root_q(idle, q_idle);
+  CHECK(q_used[0] == q_idle[0] && q_used[1] == q_idle[1]);
+
+  lbc_rng* rng = NULL;
+  CHECK_OK(lbc_rng_create(&rng, 1));
+  double s = 0.0;
+  CHECK_OK(lbc_model_sample_initial_state(m, rng, &s, 1));
+  CHECK(s == 1.0); /* the model handle's instance is its own */
+  lbc_rng_free(rng);
+  lbc_planner_free(used);
+  lbc_planner_free(idle);
+  lbc_model_free(m);
+}
+
 int main(void) {
   test_script_text();
   test_bad_scripts();
   test_identity_with_native();
+  test_reset_isolates_runs();
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
   return failures ? EXIT_FAILURE : EXIT_SUCCESS;
 }
