@@ -2,7 +2,7 @@
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND AND TARGET labecop-cli)
   foreach(case check_bad check_effective usage usage_numbers list run_json run_out_resume
-               run_solver_select table_non_ascii shipped_files)
+               run_solver_select table_non_ascii shipped_files resume_untrusted)
     add_test(NAME cli_${case}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py
                      $<TARGET_FILE:labecop-cli> ${case})

@@ -216,6 +216,42 @@ def case_run_out_resume():
     require(len([l for l in lines if not l.startswith("#")]) == 4, "header + 3 rows")
 
 
+def case_resume_untrusted():
+    # The killed writer: the summary never written, the last run record
+    # complete but without its newline. Resuming runs that run again and the
+    # file ends with every run once, as many as the summary counts.
+    tiny = write("tiny.toml", TINY.replace("seed = 5", "seed = 7"))
+    for ext in ("jsonl", "csv"):
+        out = os.path.join(TMP, "killed." + ext)
+        run(tiny, "--out", out, expect=0)
+        with open(out) as f:
+            lines = f.read().splitlines()
+        with open(out, "w") as f:
+            f.write("\n".join(lines[:-1]))  # no summary, no final newline
+        p = run(tiny, "--format", "json", "--out", out, "--resume", expect=0)
+        require(json.loads(p.stdout)["results"][0]["runs"] == 3, f"{ext}: the summary counts 3", p)
+        with open(out) as f:
+            lines = f.read().splitlines()
+        rows = [l for l in lines if '"type":"run"' in l] if ext == "jsonl" else \
+            [l for l in lines if not l.startswith("#")][1:]
+        require(len(rows) == 3, f"{ext}: 3 run records, got {len(rows)}", p)
+    # Run records without their meta record are refused, whatever the
+    # configuration resuming them.
+    out = os.path.join(TMP, "no_meta.jsonl")
+    run(tiny, "--out", out, expect=0)
+    with open(out) as f:
+        kept = [l for l in f if '"type":"meta"' not in l]
+    with open(out, "w") as f:
+        f.writelines(kept)
+    p = run(tiny, "--out", out, "--resume", "--seed", "999", "--set", "solver.labecop.c=1",
+            expect=1)
+    require(f"--resume: '{out}' line 1: a run record with no meta record before it: cannot tell "
+            "which configuration wrote it; use a new --out file or delete this one" in p.stderr,
+            "no meta record: refused", p)
+    with open(out) as f:
+        require(f.readlines() == kept, "the refused file is left as it was")
+
+
 def case_run_solver_select():
     two = write("two.toml", TINY.replace('c = 20.0\n', 'c = 20.0\nlabel = "a"\n\n[[solver]]\n'
                                          'name = "labecop"\nlabel = "b"\nc = 5.0\n'))
