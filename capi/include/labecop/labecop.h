@@ -270,9 +270,14 @@ LBC_API int lbc_planner_create(lbc_planner** out, const lbc_model* model, const 
 /* Nullable: planner. */
 LBC_API void lbc_planner_free(lbc_planner* planner);
 
-/* Starts a new run: forgets the search, and sets the belief to
-   n_particles samples of the initial belief b0.
-   Errors: LBC_EINVAL (NULL, n_particles 0), LBC_EMODEL. */
+/* Starts a new run, as the experiment runner starts each of its runs: the
+   planner gets a fresh instance of its model (nothing a script kept in its
+   globals during the last run remains) and a fresh search. The search draws
+   from the seed's planner stream at the first reset (as a runner run with
+   this seed does) and from one derived from it and k at reset k = 1, 2, ...,
+   so runs share no random numbers. The belief becomes n_particles samples of
+   the initial belief b0, drawn from the filter's stream, which continues.
+   Errors: LBC_EINVAL (NULL, n_particles 0), LBC_EMODEL, LBC_ESCRIPT. */
 LBC_API int lbc_planner_reset(lbc_planner* planner, size_t n_particles);
 
 /* Replaces the belief by the host's particles: n_particles rows of
