@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <utility>
@@ -202,4 +203,23 @@ TEST_F(ResumeTest, AMalformedFinishedLineIsAnError) {
                                            "; repair or delete that line, or use a new --out file");
     }
   }
+}
+
+// A trace file appended to by a resumed session loses a torn last line first,
+// so every line of it stays a whole record.
+TEST_F(ResumeTest, ATornTraceLineIsDroppedBeforeAppending) {
+  const std::string out = out_path("traced", "jsonl");
+  const std::string trace = out_path("trace", "jsonl");
+  RunOptions options = resume();
+  options.trace_path = trace;
+  run_experiment(registry_, plan({set_out(out), "experiment.runs=2"}), options);
+  std::vector<std::string> lines = lines_of(trace);
+  const std::string torn = lines.back().substr(0, 10);
+  lines.pop_back();
+  write_file(trace, lines, torn);
+  run_experiment(registry_, plan({set_out(out), "experiment.runs=3"}), options);
+  const std::vector<std::string> after = lines_of(trace);
+  EXPECT_GT(after.size(), lines.size());
+  for (const std::string& line : after)
+    EXPECT_FALSE(nlohmann::json::parse(line, nullptr, false).is_discarded()) << line;
 }

@@ -37,7 +37,9 @@ class ResultWriter {
 // The writer for `path`'s format (JSON Lines for *.jsonl, CSV otherwise).
 std::unique_ptr<ResultWriter> open_result_writer(const std::string& path, bool append);
 
-// A last line cut short by a kill would corrupt the next record: drops it.
+// A record is finished when its newline is written (write_line flushes both
+// together), so what follows a file's last newline was cut short by a kill:
+// this truncates it, as read_result_file skips it, before a session appends.
 void drop_torn_last_line(const std::string& path);
 
 }  // namespace labecop::experiment_detail

@@ -399,9 +399,13 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
         {hardware_threads(), threads, options.resume && result.resumed_runs > 0, fingerprint}));
   }
   std::unique_ptr<TraceWriter> trace;
-  if (!options.trace_path.empty())
+  if (!options.trace_path.empty()) {
+    // The same rule as for the result file: what follows the last newline
+    // was cut short, and appending to it would corrupt the next record.
+    if (options.resume) drop_torn_last_line(options.trace_path);
     trace = std::make_unique<TraceWriter>(options.trace_path, options.resume, plan,
                                           *factories.front()->create(), options.trace_particles);
+  }
 
   Session session(options, result, writer.get(), trace.get(),
                   static_cast<std::int64_t>(tasks.size()));
