@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <vector>
 
 #include "light_dark_1d/light_dark_1d.hpp"
@@ -93,4 +94,33 @@ TEST(Agent, SetBeliefKeepsThePlannerAndTheStepCount) {
   const std::vector<double> o = {1.5};
   agent.update(0, o);  // a filter was made for the one particle
   EXPECT_EQ(agent.belief().size(), 1u);
+}
+
+// A new run on a new model and planner: the agent plans, filters and answers
+// with them from then on, and the old planner is not touched again.
+TEST(Agent, ResetOnAFreshModelAndPlannerReplacesBoth) {
+  LightDark1D first_model;
+  CountingPlanner first;
+  Agent agent(first_model, first, 7);
+  agent.reset(10);
+  agent.plan(Budget{0.0, 1});
+  const std::vector<double> o = {0.0};
+  agent.update(0, o);
+
+  auto fresh_model = std::make_unique<LightDark1D>();
+  auto fresh = std::make_unique<CountingPlanner>();
+  const Model* fresh_model_address = fresh_model.get();
+  const CountingPlanner* fresh_planner = fresh.get();
+  agent.reset(30, std::move(fresh_model), std::move(fresh));
+  EXPECT_EQ(&agent.model(), fresh_model_address);
+  EXPECT_EQ(&agent.planner(), fresh_planner);
+  EXPECT_EQ(agent.belief().size(), 30u);
+  EXPECT_EQ(agent.steps(), 0);
+  EXPECT_FALSE(agent.has_planned());
+  EXPECT_EQ(fresh_planner->resets, 1);
+  agent.plan(Budget{0.0, 1});
+  agent.update(0, o);
+  EXPECT_EQ(fresh_planner->observed, 1);
+  EXPECT_EQ(first.resets, 1);
+  EXPECT_EQ(first.observed, 1);
 }

@@ -125,7 +125,8 @@ class Attribution {
 
   void meta(const nlohmann::json& record) {
     current_ = fingerprint_of(record);
-    if (out_.fingerprints.empty()) out_.fingerprint = current_;
+    if (!seen_meta_) out_.fingerprint = current_;
+    seen_meta_ = true;
     if (!current_.empty() && std::find(out_.fingerprints.begin(), out_.fingerprints.end(),
                                        current_) == out_.fingerprints.end())
       out_.fingerprints.push_back(current_);
@@ -139,7 +140,8 @@ class Attribution {
 
  private:
   ResultFileContents& out_;
-  std::string current_;
+  std::string current_;  // "" before the first meta record, or when it has none
+  bool seen_meta_ = false;
 };
 
 // Hands `on_line(line, line_no)` each non-empty finished line of the file. The
