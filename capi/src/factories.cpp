@@ -61,7 +61,8 @@ int make_planner(lbc_planner** out, const lbc_model& model, const labecop::Solve
   std::unique_ptr<labecop::Planner> planner =
       registry().make_planner(solver.name, *instance, params, seeds.planner);
   *out = new lbc_planner{model.factory,
-                         labecop::Agent(std::move(instance), std::move(planner), seeds.filter)};
+                         labecop::Agent(std::move(instance), std::move(planner), seeds.filter),
+                         solver.name, params, seeds.planner};
   return LBC_OK;
 }
 
