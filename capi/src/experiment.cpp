@@ -1,13 +1,12 @@
 // Experiments of the C ABI. The handle's flow: open (the file is read once),
 // collect overrides (each parsed once, here, into a typed value), load once
 // (on the first call that needs the plan; a later override loads again), run.
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "handles.hpp"
 #include "internal.hpp"
 #include "labecop/config.hpp"
+#include "labecop/input_file.hpp"
 
 using namespace lbc_detail;
 
@@ -51,16 +50,10 @@ LBC_API int lbc_experiment_open(lbc_experiment** out, const char* toml_path) {
     if (!out) return invalid("lbc_experiment_open: out is NULL");
     *out = nullptr;
     if (!toml_path) return invalid("lbc_experiment_open: toml_path is NULL");
-    std::ifstream in(toml_path, std::ios::binary);
-    if (!in)
-      return set_error(LBC_ENOTFOUND, std::string("cannot open '") + toml_path + "'", toml_path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-      return set_error(LBC_EIO, std::string("cannot read '") + toml_path + "'", toml_path);
+    std::string text = labecop::read_input_file(toml_path, labecop::kExperimentFile);
     std::unique_ptr<lbc_experiment> e(new lbc_experiment);
     e->path = toml_path;
-    e->text = text.str();
+    e->text = std::move(text);
     *out = e.release();
     return LBC_OK;
   });

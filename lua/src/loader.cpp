@@ -1,12 +1,8 @@
 // Loading script models: the factory (script text read once, checked in a
 // throwaway instance), the engine limits as loader options ([model] keys of an
 // experiment file), and the ScriptLoader the registry calls for `script = ...`.
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include "labecop/error.hpp"
+#include "labecop/input_file.hpp"
 #include "labecop/lua_model.hpp"
 
 namespace labecop {
@@ -44,21 +40,6 @@ ParamTable lua_limit_params() { return lua_limit_binder().table(); }
 
 LuaLimits lua_limits_from(const Params& resolved) { return lua_limit_binder().options(resolved); }
 
-namespace {
-
-std::string read_script_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw Error(ErrorCode::not_found,
-                "cannot open the Lua script '" + path + "': " + std::strerror(errno), path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCode::io, "cannot read the Lua script '" + path + "'", path);
-  return text.str();
-}
-
-}  // namespace
-
 std::shared_ptr<const LuaModelFactory> load_lua_model(const ModelSpec& spec) {
   LuaScript script;
   script.path = spec.script_path;
@@ -67,7 +48,7 @@ std::shared_ptr<const LuaModelFactory> load_lua_model(const ModelSpec& spec) {
   } else {
     if (spec.script_path.empty())
       throw Error(ErrorCode::invalid, "a script model needs a script path or the script text");
-    script.source = read_script_file(spec.script_path);
+    script.source = read_input_file(spec.script_path, kScriptFile);
   }
   script.params = spec.params;
   script.limits =

@@ -24,12 +24,14 @@ void Diags::add(const Loc& loc, const std::string& message) {
 }
 
 void Diags::add(Diagnostic d) {
-  const std::string key = d.text();
-  if (!seen_.insert(key).second) return;
+  std::string key = d.text();
+  // Once the list is full, a new problem only marks it truncated: a file of
+  // millions of bad keys must not keep millions of messages.
   if (list_.size() >= kMaxConfigErrors) {
-    truncated_ = true;
+    if (!seen_.count(key)) truncated_ = true;
     return;
   }
+  if (!seen_.insert(std::move(key)).second) return;
   list_.push_back(std::move(d));
 }
 
@@ -89,11 +91,20 @@ std::vector<std::string> lines_of(const std::string& text) {
   return lines;
 }
 
-// The source line and a caret under the column (tabs kept, so the caret lines up).
-std::string excerpt(const std::string& src, int column) {
+// The source line and a caret under the column (tabs kept, so the caret lines
+// up). A long line (a hostile key of 100 KB) is cut to a window around the column.
+std::string excerpt(const std::string& line, int column) {
+  constexpr std::size_t kBefore = 60, kAfter = 20;
+  std::size_t at = column > 0 ? static_cast<std::size_t>(column - 1) : 0;
+  std::string src = line;
+  if (line.size() > kBefore + kAfter + 1) {
+    const std::size_t from = at > kBefore ? at - kBefore : 0;
+    src = (from > 0 ? "..." : "") + line.substr(from, at - from + kAfter) +
+          (at + kAfter < line.size() ? "..." : "");
+    at = at - from + (from > 0 ? 3 : 0);
+  }
   std::string out = "    " + src + "\n    ";
-  for (int i = 1; i < column && static_cast<std::size_t>(i) <= src.size(); ++i)
-    out += src[static_cast<std::size_t>(i - 1)] == '\t' ? '\t' : ' ';
+  for (std::size_t i = 0; i < at && i < src.size(); ++i) out += src[i] == '\t' ? '\t' : ' ';
   return out + "^\n";
 }
 

@@ -1,16 +1,13 @@
 // The entry points: read the file, parse it once, apply the overrides, expand
 // the sweep, validate every point (and, deep, build them), report.
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "deep_check.hpp"
 #include "diagnostics.hpp"
 #include "labecop/config.hpp"
 #include "labecop/error.hpp"
+#include "labecop/input_file.hpp"
 #include "overrides.hpp"
 #include "sweeps.hpp"
 #include "toml_tree.hpp"
@@ -22,20 +19,6 @@ namespace fs = std::filesystem;
 using namespace config_detail;
 
 namespace {
-
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    std::error_code ec;
-    if (!fs::exists(path, ec))
-      throw Error(ErrorCode::not_found, "cannot open '" + path + "': no such file", path);
-    throw Error(ErrorCode::io, "cannot read '" + path + "': " + std::strerror(err), path);
-  }
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
 
 // Script paths are relative to the experiment file (or the working directory
 // for text without a file).
@@ -49,7 +32,7 @@ fs::path base_dir_of(const std::string& path) {
 
 ConfigCheck check_experiment(const Registry& registry, const ConfigInput& input, bool deep) {
   ConfigCheck check;
-  check.source_text = input.text ? *input.text : read_text_file(input.path);
+  check.source_text = input.text ? *input.text : read_input_file(input.path, kExperimentFile);
   check.source_path = input.path;
   const auto file =
       std::make_shared<const std::string>(input.path.empty() ? "<input>" : input.path);

@@ -2,10 +2,12 @@
 // tree at the node its dotted key names, before validation.
 #include "overrides.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <limits>
 
 #include "labecop/error.hpp"
+#include "nesting_scan.hpp"
 #include "toml_writer.hpp"
 
 namespace labecop {
@@ -29,6 +31,14 @@ std::string real_text(double x) {
   std::string s(buf, res.ptr);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
+}
+
+// Long text (a hostile key of 100 KB) cut to its start in messages.
+std::string abbreviated(const std::string& s) {
+  constexpr std::size_t kShown = 120;
+  return s.size() <= kShown
+             ? s
+             : s.substr(0, kShown) + "... (" + std::to_string(s.size()) + " characters)";
 }
 
 std::string trimmed(const std::string& s) {
@@ -77,8 +87,12 @@ Override parse_override(const std::string& key_equals_value, std::string origin)
   std::string key = trimmed(key_equals_value.substr(0, eq));
   if (key.empty())
     throw Error(ErrorCode::invalid, origin + " '" + key_equals_value + "': the key is empty");
-  return Override{std::move(key), ConfigValue::parse(trimmed(key_equals_value.substr(eq + 1))),
-                  std::move(origin)};
+  try {
+    return Override{std::move(key), ConfigValue::parse(trimmed(key_equals_value.substr(eq + 1))),
+                    std::move(origin)};
+  } catch (const Error& e) {
+    throw Error(e.code(), origin + " " + abbreviated(key_equals_value) + ": " + e.what());
+  }
 }
 
 Override string_override(std::string key, const std::string& text, std::string origin) {
@@ -161,10 +175,26 @@ CNode* descend(CNode* table, const std::vector<std::string>& parts, std::size_t 
   return table;
 }
 
+// 'key', cut short when it is long.
+std::string quoted_key(const std::string& key) {
+  std::string out(1, '\'');
+  out += abbreviated(key);
+  out += '\'';
+  return out;
+}
+
+// The levels of a value below itself: 0 for a scalar.
+std::size_t levels_below(const CNode& n) {
+  std::size_t deepest = 0;
+  for (const auto& e : n.entries) deepest = std::max(deepest, 1 + levels_below(e.value));
+  for (const auto& i : n.items) deepest = std::max(deepest, 1 + levels_below(i));
+  return deepest;
+}
+
 // What an override's errors cite: "--set KEY=VALUE", or "--runs VALUE".
 std::string citation(const Override& o) {
-  if (o.origin == "--set") return "--set " + o.key + "=" + o.value.text();
-  return o.origin + " " + o.value.text();
+  if (o.origin == "--set") return "--set " + abbreviated(o.key + "=" + o.value.text());
+  return o.origin + " " + abbreviated(o.value.text());
 }
 
 }  // namespace
@@ -172,7 +202,11 @@ std::string citation(const Override& o) {
 std::string assign(CNode& root, const std::string& key, CNode value, const Loc& origin) {
   const auto parts = split_dots(key);
   for (const auto& p : parts)
-    if (p.empty()) return "'" + key + "' is not a dotted key path (an empty part)";
+    if (p.empty()) return quoted_key(key) + " is not a dotted key path (an empty part)";
+  // The value lands at depth parts.size(): with its own levels the tree must
+  // stay as shallow as a file may be (nesting_scan.hpp).
+  if (parts.size() + levels_below(value) > static_cast<std::size_t>(kMaxTomlDepth))
+    return quoted_key(key) + ": " + nested_too_deep("the key path with its value is");
   if (parts[0] == "sweep") return "[[sweep]] entries cannot be set by a key path";
   std::string error;
   CNode* table = &root;

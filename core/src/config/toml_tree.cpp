@@ -3,6 +3,9 @@
 
 #include <toml++/toml.h>
 
+#include "labecop/error.hpp"
+#include "nesting_scan.hpp"
+
 namespace labecop::config_detail {
 
 const CEntry* CNode::find(const std::string& key) const {
@@ -59,18 +62,22 @@ CNode other(const char* type_name) {
   return out;
 }
 
-CNode convert(const toml::node& n, const std::shared_ptr<const std::string>& file) {
+// `depth` is the node's nesting (the document's table is 0); the text was
+// scanned already, so the guard only keeps a scanner slip from recursing deep.
+CNode convert(const toml::node& n, const std::shared_ptr<const std::string>& file, int depth) {
+  if (depth > kMaxTomlDepth)
+    throw TomlSyntaxError{loc_of(n.source(), file), nested_too_deep("this key or value is")};
   CNode out;
   switch (n.type()) {
     case toml::node_type::table:
       out.kind = CNode::Kind::table;
       for (auto&& [k, v] : *n.as_table())
         out.entries.push_back(
-            CEntry{std::string(k.str()), loc_of(k.source(), file), convert(v, file)});
+            CEntry{std::string(k.str()), loc_of(k.source(), file), convert(v, file, depth + 1)});
       break;
     case toml::node_type::array:
       out.kind = CNode::Kind::array;
-      for (const auto& item : *n.as_array()) out.items.push_back(convert(item, file));
+      for (const auto& item : *n.as_array()) out.items.push_back(convert(item, file, depth + 1));
       break;
     case toml::node_type::string:
       out.kind = CNode::Kind::string;
@@ -108,20 +115,28 @@ CNode convert(const toml::node& n, const std::shared_ptr<const std::string>& fil
 }  // namespace
 
 CNode parse_toml_document(const std::string& text, const std::shared_ptr<const std::string>& file) {
+  if (const auto at = find_excess_nesting(text))
+    throw TomlSyntaxError{Loc{file, at->line, at->column, {}},
+                          nested_too_deep("this key or value is")};
   try {
     const toml::table parsed = toml::parse(text, std::string_view(*file));
-    return convert(parsed, file);
+    return convert(parsed, file, 0);
   } catch (const toml::parse_error& e) {
     throw TomlSyntaxError{loc_of(e.source(), file), std::string(e.description())};
   }
 }
 
 std::optional<CNode> parse_toml_value(const std::string& text) {
+  const std::string document = "v = " + text;
+  if (find_excess_nesting(document))
+    throw Error(ErrorCode::invalid, nested_too_deep("the value is"));
   try {
-    const toml::table parsed = toml::parse("v = " + text, std::string_view("--set"));
-    return convert(*parsed.get("v"), nullptr);
+    const toml::table parsed = toml::parse(document, std::string_view("--set"));
+    return convert(*parsed.get("v"), nullptr, 1);
   } catch (const toml::parse_error&) {
     return std::nullopt;
+  } catch (const TomlSyntaxError&) {
+    throw Error(ErrorCode::invalid, nested_too_deep("the value is"));
   }
 }
 

@@ -58,11 +58,13 @@ struct TomlSyntaxError {
   std::string description;
 };
 
-// Parses a whole TOML document whose nodes cite `file`; throws TomlSyntaxError.
+// Parses a whole TOML document whose nodes cite `file`; throws TomlSyntaxError,
+// also for a document nested deeper than kMaxTomlDepth (nesting_scan.hpp).
 CNode parse_toml_document(const std::string& text, const std::shared_ptr<const std::string>& file);
 
 // Parses one TOML value ("30", "[1, 2]", "{ kind = \"grid\" }"); nullopt when
-// the text is not a TOML value.
+// the text is not a TOML value; throws Error(invalid) when it nests deeper than
+// kMaxTomlDepth (nesting_scan.hpp).
 std::optional<CNode> parse_toml_value(const std::string& text);
 
 }  // namespace labecop::config_detail

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "labecop/error.hpp"
+#include "labecop/input_file.hpp"
 #include "schema.hpp"
 
 namespace labecop::config_detail {
@@ -331,12 +332,15 @@ void Validator::resolve_script(const CEntry& script, ExperimentConfig& out) {
   p = p.lexically_normal();
   out.model_name = *path;
   out.model.script_path = p.string();
-  std::error_code ec;
   if (!registry_.script_loader()) {
     diags_.add(script.value.loc, "this build of labecop has no script models (built without Lua)");
-  } else if (!fs::is_regular_file(p, ec)) {
-    diags_.add(script.value.loc,
-               "script '" + *path + "' not found (looked for " + p.string() + ")");
+  } else {
+    bool missing = false;
+    if (auto problem = input_file_problem(p.string(), kScriptFile, &missing))
+      diags_.add(
+          script.value.loc,
+          missing ? "script '" + *path + "' not found (looked for " + p.string() + ")"
+                  : "cannot read the Lua script '" + *path + "' (" + p.string() + "): " + *problem);
   }
 }
 
