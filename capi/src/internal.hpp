@@ -44,6 +44,14 @@ int guard(Body&& body) noexcept {
 
 inline int invalid(const std::string& message) { return set_error(LBC_EINVAL, message); }
 
+// LBC_OK when values[0..n) are all finite; else LBC_EINVAL naming the function,
+// the argument and the first bad element ("lbc_model_step: state[1] is NaN").
+int check_finite(const char* fn, const char* arg, const double* values, std::size_t n);
+
+// LBC_OK when n_particles is in [1, kMaxParticles], the range of [planning]
+// particles; else LBC_EINVAL naming the function and the limit.
+int check_particle_count(const char* fn, std::size_t n_particles);
+
 // Copies text with its NUL into a caller buffer, or reports the size needed.
 int copy_text(const std::string& text, char* buf, std::size_t capacity, std::size_t* needed);
 

@@ -16,6 +16,25 @@ int need_belief(const lbc_planner* p, const char* fn) {
   return LBC_OK;
 }
 
+// The budget's own problems first, so a NaN time is reported as such and not
+// as a budget without limits. time_s has the range of [planning] time_s.
+int check_budget(const lbc_budget& b) {
+  const std::string fn = "lbc_planner_plan: budget ";
+  if (std::isnan(b.time_s)) return invalid(fn + "time_s is NaN; give seconds in [0, 1e9]");
+  if (b.time_s < 0.0 || b.time_s > 1e9)
+    return invalid(fn + "time_s = " + std::to_string(b.time_s) +
+                   " is outside [0, 1e9] seconds (0 = no time limit)");
+  if (b.episodes < 0)
+    return invalid(fn + "episodes = " + std::to_string(b.episodes) +
+                   " is negative (0 = no episode limit)");
+  if (b.steps_left < 0)
+    return invalid(fn + "steps_left = " + std::to_string(b.steps_left) +
+                   " is negative (0 = the model's max_steps)");
+  if (b.time_s == 0.0 && b.episodes == 0)
+    return invalid("lbc_planner_plan: the budget sets neither time_s nor episodes");
+  return LBC_OK;
+}
+
 }  // namespace
 
 extern "C" {
@@ -53,7 +72,7 @@ LBC_API void lbc_planner_free(lbc_planner* planner) { delete planner; }
 LBC_API int lbc_planner_reset(lbc_planner* planner, size_t n_particles) {
   return guard([&] {
     if (!planner) return invalid("lbc_planner_reset: planner is NULL");
-    if (n_particles == 0) return invalid("lbc_planner_reset: n_particles must be at least 1");
+    if (int s = check_particle_count("lbc_planner_reset", n_particles)) return s;
     planner->agent.reset(n_particles);
     return LBC_OK;
   });
@@ -63,13 +82,16 @@ LBC_API int lbc_planner_set_belief(lbc_planner* planner, const double* states, s
                                    const double* log_weights) {
   return guard([&] {
     if (!planner || !states) return invalid("lbc_planner_set_belief: planner or states is NULL");
-    if (n_particles == 0) return invalid("lbc_planner_set_belief: n_particles must be at least 1");
+    if (int s = check_particle_count("lbc_planner_set_belief", n_particles)) return s;
     const auto dim = static_cast<std::size_t>(planner->agent.model().state_dim());
+    if (int s = check_finite("lbc_planner_set_belief", "states", states, n_particles * dim))
+      return s;
     bool any_finite = false;
     for (std::size_t i = 0; log_weights && i < n_particles; ++i) {
       if (std::isnan(log_weights[i]) || log_weights[i] == INFINITY)
-        return invalid("lbc_planner_set_belief: log-weight " + std::to_string(i) +
-                       " is NaN or +inf");
+        return invalid("lbc_planner_set_belief: log_weights[" + std::to_string(i) + "] is " +
+                       (std::isnan(log_weights[i]) ? "NaN" : "+inf") +
+                       "; a log-weight is finite or -inf");
       any_finite = any_finite || std::isfinite(log_weights[i]);
     }
     if (log_weights && !any_finite)
@@ -95,10 +117,7 @@ LBC_API int lbc_planner_plan(lbc_planner* planner, const lbc_budget* budget, int
     if (!struct_ok(budget))
       return invalid("lbc_planner_plan: call lbc_budget_init on budget first");
     if (int s = need_belief(planner, "lbc_planner_plan")) return s;
-    if (!(budget->time_s > 0.0) && budget->episodes <= 0)
-      return invalid("lbc_planner_plan: the budget sets neither time_s nor episodes");
-    if (std::isnan(budget->time_s) || budget->time_s < 0.0)
-      return invalid("lbc_planner_plan: budget time_s must be >= 0");
+    if (int s = check_budget(*budget)) return s;
     *action =
         planner->agent.plan(labecop::Budget{budget->time_s, budget->episodes}, budget->steps_left);
     return LBC_OK;
@@ -117,6 +136,7 @@ LBC_API int lbc_planner_update(lbc_planner* planner, int action, const double* o
     if (obs_len != static_cast<std::size_t>(m.obs_dim()))
       return invalid("lbc_planner_update: obs has " + std::to_string(obs_len) +
                      " values; the model's observations have " + std::to_string(m.obs_dim()));
+    if (int s = check_finite("lbc_planner_update", "obs", obs, obs_len)) return s;
     const std::span<const double> o(obs, obs_len);
     // The ABI is not told whether the real system terminated: a caller stops
     // updating when its episode ends.

@@ -7,6 +7,15 @@ target_compile_options(labecop_c_abi_test PRIVATE -Wall -Wextra -pedantic)
 add_test(NAME c_abi COMMAND labecop_c_abi_test)
 set_tests_properties(c_abi PROPERTIES TIMEOUT 120)
 
+# The limits and finiteness checks of the arguments.
+add_executable(labecop_c_abi_limits_test abi_limits_test.c)
+set_target_properties(labecop_c_abi_limits_test PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
+                      C_EXTENSIONS OFF)
+target_link_libraries(labecop_c_abi_limits_test PRIVATE labecop::labecop m)
+target_compile_options(labecop_c_abi_limits_test PRIVATE -Wall -Wextra -pedantic)
+add_test(NAME c_abi_limits COMMAND labecop_c_abi_limits_test)
+set_tests_properties(c_abi_limits PROPERTIES TIMEOUT 120)
+
 # The header as strict C99 and as C++, warnings as errors.
 add_executable(labecop_header_c99 header_c99.c)
 set_target_properties(labecop_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)

@@ -170,7 +170,7 @@ threds = 2
                       ":14:1: error: unknown key 'runs' in [planning]; 'runs' belongs in "
                       "[experiment] (valid keys: time_s, episodes, particles)");
   EXPECT_EQ(t[7], path + ":17:8: error: 'runs' = 0 is outside [1, 1000000000] in [experiment]");
-  EXPECT_EQ(t[8], path + ":18:8: error: 'seed' = -1 is outside [0, inf] in [experiment]");
+  EXPECT_EQ(t[8], path + ":18:8: error: 'seed' = -1 is outside [0, 18446744073709551615] in [experiment]");
   EXPECT_EQ(t[9], path +
                       ":19:1: error: unknown key 'threds' in [experiment]; did you mean "
                       "'threads'? (valid keys: runs, seed, threads, max_steps, output)");
@@ -501,18 +501,17 @@ TEST_F(ConfigTest, TypedOverridesCarryTheirValueAndCiteLikeText) {
       path,
       {Override{"planning.time_s", ConfigValue(-1.0), "--time"},
        Override{"experiment.runs", ConfigValue(std::int64_t{0}), "--runs"},
-       Override{"experiment.seed", ConfigValue(std::uint64_t{18446744073709551615u}), "--seed"}}));
+       Override{"experiment.max_steps", ConfigValue(std::int64_t{-1}), "--max-steps"}}));
   const auto as_text =
       texts(check(path, {parse_override("planning.time_s=-1.0", "--time"),
                          parse_override("experiment.runs=0", "--runs"),
-                         parse_override("experiment.seed=18446744073709551615", "--seed")}));
+                         parse_override("experiment.max_steps=-1", "--max-steps")}));
   ASSERT_EQ(typed.size(), 3u);
   EXPECT_EQ(typed, as_text);
   EXPECT_EQ(typed[0].rfind("--time -1.0: error: ", 0), 0u) << typed[0];
   EXPECT_EQ(typed[1].rfind("--runs 0: error: ", 0), 0u) << typed[1];
   EXPECT_EQ(typed[2],
-            "--seed 18446744073709551615: error: 'seed' in [experiment] must be an integer, got "
-            "a string (\"18446744073709551615\"; write numbers and booleans without quotes)");
+            "--max-steps -1: error: 'max_steps' = -1 is outside [0, 2147483647] in [experiment]");
 
   EXPECT_EQ(ConfigValue(3.0).text(), "3.0");
   EXPECT_EQ(ConfigValue(std::string("a b")).text(), "\"a b\"");

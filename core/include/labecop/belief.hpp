@@ -1,6 +1,7 @@
 // Weighted particle beliefs and the shared SIR filter (docs/solvers.md §Shared.2).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -9,6 +10,12 @@
 #include "labecop/rng.hpp"
 
 namespace labecop {
+
+// The most particles a belief may hold: [planning] particles, and the C ABI's
+// lbc_planner_reset and lbc_planner_set_belief. The SIR filter keeps a few
+// copies of its particles, about 60 bytes per particle for a 1-D state, so
+// the cap is about 0.6 GB per worker thread (docs/toml-reference.md §Limits).
+inline constexpr std::size_t kMaxParticles = 10'000'000;
 
 // Particles stored contiguously, row-major, with log-weights. An unweighted
 // belief has all log-weights 0.

@@ -64,7 +64,7 @@ ConfigValue::ConfigValue(std::int64_t x)
                   std::to_string(x)) {}
 
 // TOML integers are signed 64-bit: a larger seed stays the digits, as a string,
-// which the schema then rejects as it rejects any non-integer.
+// which is how [experiment] seed takes seeds above 2^63 - 1.
 ConfigValue::ConfigValue(std::uint64_t x)
     : ConfigValue(x <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())
                       ? scalar(CNode::Kind::integer,

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "diagnostics.hpp"
+#include "labecop/belief.hpp"
 
 namespace labecop::config_detail {
 
@@ -20,7 +21,7 @@ const ParamBinder<PlanningSettings>& planning_params() {
           .integer(&PlanningSettings::episodes, "episodes",
                    "episode (simulation) budget per step; 0 = none", 0)
           .integer(&PlanningSettings::particles, "particles", "particles of the SIR belief filter",
-                   1, 100000000);
+                   1, static_cast<std::int64_t>(kMaxParticles));
   return binder;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "labecop/config.hpp"
@@ -104,6 +105,14 @@ void write_params(std::ostringstream& os, const Params& params) {
   for (const auto& [k, v] : params.values()) os << toml_key(k) << " = " << toml_value(v) << "\n";
 }
 
+// A seed above the largest TOML integer is written as its digits in a string,
+// which the loader reads back as the same seed.
+std::string seed_toml(std::uint64_t seed) {
+  const std::string digits = std::to_string(seed);
+  if (seed <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) return digits;
+  return '"' + digits + '"';
+}
+
 }  // namespace
 
 std::string ExperimentConfig::point_label() const {
@@ -137,7 +146,7 @@ std::string ExperimentConfig::effective_toml() const {
      << "particles = " << planning.particles << "\n";
   os << "\n[experiment]\n"
      << "runs = " << experiment.runs << "\n"
-     << "seed = " << experiment.seed << "\n"
+     << "seed = " << seed_toml(experiment.seed) << "\n"
      << "threads = " << experiment.threads << "\n"
      << "max_steps = " << experiment.max_steps << "\n";
   if (!experiment.output.empty()) os << "output = " << toml_quote(experiment.output) << "\n";

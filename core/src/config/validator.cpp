@@ -3,6 +3,7 @@
 #include "validator.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <optional>
 
 #include "labecop/error.hpp"
@@ -75,10 +76,13 @@ bool type_fits(ParamType t, const CNode& n) {
   return false;
 }
 
-// The keys valid at `prefix` ("" = the table itself): extra keys, then specs.
+// The keys valid at `prefix` ("" = the table itself): extra keys, then specs
+// (an extra key that is also a spec is listed once, in the specs' order).
 std::vector<std::string> keys_at(const ParamTable& specs, const std::vector<std::string>& extra,
                                  const std::string& prefix) {
-  std::vector<std::string> out = extra;
+  std::vector<std::string> out;
+  for (const auto& e : extra)
+    if (!find_param(specs, e)) out.push_back(e);
   for (const auto& s : specs)
     if (s.name.compare(0, prefix.size(), prefix) == 0) out.push_back(s.name.substr(prefix.size()));
   return out;
@@ -149,12 +153,18 @@ void Validator::validate_settings(const Sections& s, ExperimentConfig& out) {
   Params planning_values, experiment_values;
   if (s.planning && expect_table(*s.planning, "[planning]"))
     check_table(s.planning->value, planning_table(), {}, "[planning]", "", planning_values);
-  if (s.experiment && expect_table(*s.experiment, "[experiment]"))
-    check_table(s.experiment->value, experiment_table(), {}, "[experiment]", "", experiment_values);
+  std::optional<std::uint64_t> seed;
+  if (s.experiment && expect_table(*s.experiment, "[experiment]")) {
+    // A seed takes the whole uint64 range, more than a TOML integer holds.
+    check_table(s.experiment->value, experiment_table(), {"seed"}, "[experiment]", "",
+                experiment_values);
+    if (const CEntry* e = s.experiment->value.find("seed")) seed = seed_of(*e);
+  }
   out.planning =
       planning_params().options(planning_values.resolved(planning_table(), "[planning]"));
   out.experiment =
       experiment_params().options(experiment_values.resolved(experiment_table(), "[experiment]"));
+  if (seed) out.experiment.seed = *seed;
 
   if (out.planning.time_s <= 0.0 && out.planning.episodes <= 0)
     diags_.add(s.planning ? s.planning->key_loc : file_start_,
@@ -168,6 +178,37 @@ void Validator::check_schema(const CEntry& e) {
   else if (e.value.integer != 1)
     diags_.add(e.value.loc, "unsupported schema " + std::to_string(e.value.integer) +
                                 " (this labecop reads schema 1)");
+}
+
+// `seed`: an integer >= 0, or, above the largest TOML integer (2^63 - 1), a
+// string of decimal digits up to 2^64 - 1 (docs/toml-reference.md §[experiment]).
+std::optional<std::uint64_t> Validator::seed_of(const CEntry& e) {
+  constexpr const char* kRange = " is outside [0, 18446744073709551615] in [experiment]";
+  const CNode& v = e.value;
+  if (v.kind == CNode::Kind::integer) {
+    if (v.integer >= 0) return static_cast<std::uint64_t>(v.integer);
+    diags_.add(v.loc, "'seed' = " + std::to_string(v.integer) + kRange);
+    return std::nullopt;
+  }
+  if (v.kind == CNode::Kind::string) {
+    std::uint64_t seed = 0;
+    const char* end = v.str.data() + v.str.size();
+    const bool digits =
+        !v.str.empty() && v.str.find_first_not_of("0123456789") == std::string::npos;
+    const auto [stop, status] = std::from_chars(v.str.data(), end, seed);
+    if (digits && status == std::errc{} && stop == end) return seed;
+    if (digits) {
+      diags_.add(v.loc, "'seed' = \"" + v.str + "\"" + kRange);
+      return std::nullopt;
+    }
+  }
+  std::string got = type_phrase(v);
+  if (v.kind == CNode::Kind::string) got += " (\"" + v.str + "\")";
+  diags_.add(v.loc,
+             "'seed' in [experiment] must be an integer, or a string of decimal digits for seeds "
+             "above 9223372036854775807, got " +
+                 got);
+  return std::nullopt;
 }
 
 bool Validator::expect_table(const CEntry& e, const std::string& what) {

@@ -1,7 +1,9 @@
 // Checks a tree against the schema and builds the configuration it describes.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,7 @@ class Validator {
   Sections find_sections(const CNode& root);
   void validate_settings(const Sections& s, ExperimentConfig& out);
   void check_schema(const CEntry& e);
+  std::optional<std::uint64_t> seed_of(const CEntry& e);
   bool expect_table(const CEntry& e, const std::string& what);
   const std::string* string_of(const CEntry& e, const std::string& where);
   void check_value(const ParamSpec& spec, const CNode& value, const std::string& where,
