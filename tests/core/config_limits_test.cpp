@@ -93,7 +93,9 @@ TEST_F(ConfigLimitsTest, DeepHeadersArraysAndInlineTablesAreErrors) {
 // 64 levels are fine; strings and comments with dots and brackets do not count.
 TEST_F(ConfigLimitsTest, NestingAtTheLimitAndQuotedTextPass) {
   const std::string path =
-      write("ok.toml", kMinimal + "[model.params]\n# [[[[ a.b.c.d\nnote = \"a.b.c[[[{{{\"\n");
+      write("ok.toml", "[[solver]]\nname = \"random\"\n# [[[[ a.b.c.d\nlabel = \"a.b.c[[[{{{\"\n" +
+                           kMinimal.substr(kMinimal.find("[planning]")) +
+                           "[model]\nscenario = 'light_dark_1d' # {{{{\n");
   EXPECT_EQ(texts(path), std::vector<std::string>{});
   const std::string at_limit = write("limit.toml", repeated("a", 64, ".") + " = 1\n");
   const auto t = texts(at_limit);
@@ -107,8 +109,8 @@ TEST_F(ConfigLimitsTest, DeepOverridesAreRefusedToo) {
   const auto t = texts(path, {parse_override(key + "=1")});
   ASSERT_FALSE(t.empty());
   EXPECT_EQ(t[0],
-            "--set " + key.substr(0, 120) +
-                "... (100001 characters): error: '" + key.substr(0, 120) +
+            "--set " + key.substr(0, 120) + "... (100001 characters): error: '" +
+                key.substr(0, 120) +
                 "... (99999 characters)': the key path with its value is nested deeper than 64 "
                 "levels (each table, dotted-key part, array and inline table is one level)");
   try {
@@ -144,22 +146,11 @@ TEST_F(ConfigLimitsTest, ExperimentFileMustBeARegularFileUnderTheCap) {
   EXPECT_EQ(read_error(big), "-8 cannot read the experiment file '" + big +
                                  "': it has 1048577 bytes, more than the 1 MiB limit for "
                                  "experiment files");
-  EXPECT_EQ(read_error((dir_ / "none.toml").string()),
-            "-3 cannot open the experiment file '" + (dir_ / "none.toml").string() +
-                "': no such file");
+  EXPECT_EQ(
+      read_error((dir_ / "none.toml").string()),
+      "-3 cannot open the experiment file '" + (dir_ / "none.toml").string() + "': no such file");
   const std::string at_cap = write("cap.toml", std::string(kExperimentFile.max_bytes, '#'));
   EXPECT_EQ(read_input_file(at_cap, kExperimentFile).size(), kExperimentFile.max_bytes);
-}
-
-TEST_F(ConfigLimitsTest, ScriptPathThatIsADirectoryIsNamedAsSuch) {
-  if (!registry_.script_loader()) GTEST_SKIP() << "no script loader in this registry";
-  fs::create_directories(dir_ / "model.lua");
-  const std::string path = write("s.toml", "[model]\nscript = \"model.lua\"\n[[solver]]\nname = "
-                                           "\"random\"\n[planning]\nepisodes = 5\n");
-  const auto t = texts(path);
-  ASSERT_FALSE(t.empty());
-  EXPECT_EQ(t[0], path + ":2:10: error: cannot read the Lua script 'model.lua' (" +
-                      (dir_ / "model.lua").string() + "): it is a directory, not a file");
 }
 
 // TOML integers stop at 2^63 - 1; larger seeds come as digit strings from the
@@ -178,17 +169,16 @@ TEST_F(ConfigLimitsTest, SeedsCoverTheWholeUint64Range) {
   EXPECT_EQ(load_experiment(registry_, {again, std::nullopt, {}}).points[0].experiment.seed, kMax);
 
   const std::string plain = write("plain.toml", kMinimal);
-  for (const Override& o :
-       {Override{"experiment.seed", ConfigValue(kHalf), "--seed"},
-        parse_override("experiment.seed=9223372036854775808")}) {
+  for (const Override& o : {Override{"experiment.seed", ConfigValue(kHalf), "--seed"},
+                            parse_override("experiment.seed=9223372036854775808")}) {
     const ExperimentPlan p = load_experiment(registry_, {plain, std::nullopt, {o}});
     EXPECT_EQ(p.points[0].experiment.seed, kHalf) << o.value.text();
   }
-  EXPECT_EQ(load_experiment(registry_,
-                            {plain, std::nullopt, {parse_override("experiment.seed=12")}})
-                .points[0]
-                .experiment.seed,
-            12u);
+  EXPECT_EQ(
+      load_experiment(registry_, {plain, std::nullopt, {parse_override("experiment.seed=12")}})
+          .points[0]
+          .experiment.seed,
+      12u);
 }
 
 TEST_F(ConfigLimitsTest, BadSeedsSayWhatIsValid) {

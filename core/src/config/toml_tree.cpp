@@ -122,7 +122,13 @@ CNode parse_toml_document(const std::string& text, const std::shared_ptr<const s
     const toml::table parsed = toml::parse(text, std::string_view(*file));
     return convert(parsed, file, 0);
   } catch (const toml::parse_error& e) {
-    throw TomlSyntaxError{loc_of(e.source(), file), std::string(e.description())};
+    std::string description(e.description());
+    // The one integer a user may need beyond int64 is a seed (docs/toml-reference.md).
+    if (description.find("not representable in 64 bits") != std::string::npos)
+      description +=
+          " (TOML integers are at most 9223372036854775807; write a larger seed as a "
+          "string of digits, seed = \"18446744073709551615\")";
+    throw TomlSyntaxError{loc_of(e.source(), file), description};
   }
 }
 
