@@ -3,6 +3,7 @@
 // experiment file), and the ScriptLoader the registry calls for `script = ...`.
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -33,8 +34,14 @@ const ParamBinder<LuaLimits>& lua_limit_binder() {
                    "memory cap of each Lua model instance (its lua_State), in MiB", 1, 1 << 20)
           .integer(&LuaLimits::instruction_limit, "instruction_limit",
                    "Lua VM instructions allowed per model-function call (a batch call over n "
-                   "states gets n times as many; the script's top level 100 times); 0 = no limit",
-                   0);
+                   "states gets n times as many; the script's top level 100 times); string and "
+                   "table library calls are charged about one instruction per byte or pattern "
+                   "step; 0 = no limit",
+                   0)
+          .integer(&LuaLimits::time_limit_ms, "time_limit_ms",
+                   "wall-clock milliseconds allowed per model-function call, checked every 10000 "
+                   "instructions; 0 = no limit",
+                   0, std::int64_t{1} << 40);
   return binder;
 }
 
@@ -46,7 +53,30 @@ LuaLimits lua_limits_from(const Params& resolved) { return lua_limit_binder().op
 
 namespace {
 
+// A script larger than this is refused before it is read: even a model with
+// large tables inlined stays far below it, and a device or a runaway file
+// (/dev/zero) would otherwise be read until memory runs out.
+constexpr std::uintmax_t kMaxScriptBytes = std::uintmax_t{64} << 20;
+
 std::string read_script_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::is_directory(status))
+    throw Error(ErrorCode::invalid,
+                "the Lua script '" + path + "' is a directory; give the path of a .lua file", path);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(ErrorCode::invalid,
+                "the Lua script '" + path + "' is not a regular file; give the path of a .lua file",
+                path);
+  if (!ec && std::filesystem::is_regular_file(status)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxScriptBytes)
+      throw Error(ErrorCode::invalid,
+                  "the Lua script '" + path + "' has " + std::to_string(size) +
+                      " bytes; scripts are limited to " + std::to_string(kMaxScriptBytes >> 20) +
+                      " MiB",
+                  path);
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw Error(ErrorCode::not_found,

@@ -1,5 +1,7 @@
 #include "lua_engine.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +13,64 @@ namespace {
 
 constexpr const char* kRngMetatable = "labecop.rng";
 constexpr const char* kSandboxNote = " is not available in the labecop Lua sandbox";
+
+using Stop = EngineContext::Stop;
+
+// How often the wall clock is read: every this many instructions (or units
+// charged by library calls), and after this many bytes allocated, so that a
+// loop of allocating instructions (`s = s .. s`) cannot outrun the check.
+constexpr std::int64_t kClockCheckEvery = 10000;
+constexpr std::size_t kClockCheckBytes = std::size_t{64} << 20;
+
+std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
+  return a > std::numeric_limits<std::int64_t>::max() - b ? std::numeric_limits<std::int64_t>::max()
+                                                          : a + b;
+}
+
+// Reads the clock, starting it at the first reading of the call (so a call
+// shorter than kClockCheckEvery instructions never reads it); true once the
+// call's time is up.
+bool time_is_up(EngineContext& c) {
+  const auto now = std::chrono::steady_clock::now();
+  c.next_clock_check = saturating_add(c.executed, kClockCheckEvery);
+  c.allocated_since_check = 0;
+  if (!c.clock_started) {
+    c.clock_started = true;
+    c.deadline = now + std::chrono::milliseconds(c.time_limit_ms);
+    return false;
+  }
+  return now >= c.deadline;
+}
+
+void count_hook(lua_State* L, lua_Debug* ar);
+
+// From now on the hook fires on every instruction and raises each time, so a
+// script's own pcall cannot swallow the stop. lua_sethook may be called from
+// anywhere, the allocator included (Lua's own interpreter calls it from a
+// signal handler).
+void stop_call(lua_State* L, EngineContext& c, Stop reason) {
+  if (c.stop == Stop::none) c.stop = reason;
+  c.interval = 1;
+  lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);
+}
+
+// Raises the error of the stop at the position of stack level `level`.
+void raise_stop(lua_State* L, EngineContext& c, int level) {
+  c.in_error_path = true;
+  luaL_where(L, level);
+  if (c.stop == Stop::time)
+    lua_pushfstring(L,
+                    "time_limit_ms of %I ms exceeded (an endless loop or a slow library call? "
+                    "raise time_limit_ms if the work is real)",
+                    static_cast<LUAI_UACINT>(c.time_limit_ms));
+  else
+    lua_pushfstring(L,
+                    "instruction limit of %I exceeded (an endless loop? raise "
+                    "instruction_limit if the work is real)",
+                    static_cast<LUAI_UACINT>(c.budget));
+  lua_concat(L, 2);
+  lua_error(L);
+}
 
 // ---- memory ---------------------------------------------------------------
 
@@ -33,33 +93,59 @@ void* limited_alloc(void* ud, void* ptr, std::size_t osize, std::size_t nsize) {
   void* block = std::realloc(ptr, nsize);
   if (block != nullptr) {
     c->used = c->used - old + nsize;
-    if (nsize > old) ++c->allocations;
+    if (nsize > old) {
+      ++c->allocations;
+      c->allocated_since_check += nsize - old;
+      if (c->allocated_since_check >= kClockCheckBytes && c->in_call && c->time_limit_ms > 0 &&
+          c->stop == Stop::none && !c->in_error_path && time_is_up(*c))
+        stop_call(c->state, *c, Stop::time);
+    }
   }
   return block;
 }
 
-// ---- instructions ---------------------------------------------------------
+// ---- instructions and time --------------------------------------------------
 
-// Every `interval` VM instructions. Once the budget is spent the hook fires on
-// every instruction and raises each time, so a script's own pcall cannot
-// swallow the stop.
-void count_hook(lua_State* L, lua_Debug* ar) {
+// Every `interval` VM instructions: counts them, stops the call once the
+// budget is spent or (read every kClockCheckEvery) the time is up.
+void count_hook(lua_State* L, lua_Debug*) {
   EngineContext& c = context_of(L);
-  c.executed += c.interval;
-  if (!c.killed && c.executed < c.budget) return;
-  if (!c.killed) {
-    c.killed = true;
-    c.interval = 1;
-    lua_sethook(L, count_hook, LUA_MASKCOUNT, 1);
+  c.executed = saturating_add(c.executed, c.interval);
+  if (c.stop == Stop::none) {
+    if (c.budget > 0 && c.executed >= c.budget)
+      stop_call(L, c, Stop::instructions);
+    else if (c.time_limit_ms > 0 && c.executed >= c.next_clock_check && time_is_up(c))
+      stop_call(L, c, Stop::time);
+    else
+      return;
   }
-  c.in_error_path = true;
-  lua_getinfo(L, "Sl", ar);
-  lua_pushfstring(L,
-                  "%s:%d: instruction limit of %I exceeded (an endless loop? raise "
-                  "instruction_limit if the work is real)",
-                  ar->short_src, ar->currentline, static_cast<LUAI_UACINT>(c.budget));
-  lua_error(L);
+  raise_stop(L, c, 0);  // level 0 in a hook: the function running the instruction
 }
+
+}  // namespace
+
+void charge_work(lua_State* L, std::int64_t cost, const char* function) {
+  EngineContext& c = context_of(L);
+  if (!c.in_call) return;
+  if (c.stop != Stop::none) raise_stop(L, c, 1);
+  if (c.budget > 0 && cost > c.budget - c.executed) {
+    c.executed = c.budget;
+    stop_call(L, c, Stop::instructions);
+    c.in_error_path = true;
+    luaL_error(L,
+               "instruction limit of %I exceeded in %s (this call would cost about %I: one per "
+               "byte or pattern step, see docs/lua-models.md; raise instruction_limit if the work "
+               "is real)",
+               static_cast<LUAI_UACINT>(c.budget), function, static_cast<LUAI_UACINT>(cost));
+  }
+  c.executed = saturating_add(c.executed, cost);
+  if (c.time_limit_ms > 0 && c.executed >= c.next_clock_check && time_is_up(c)) {
+    stop_call(L, c, Stop::time);
+    raise_stop(L, c, 1);
+  }
+}
+
+namespace {
 
 // ---- errors ---------------------------------------------------------------
 
@@ -368,6 +454,7 @@ int setup_body(lua_State* L) {
   const int globals = lua_gettop(L);
   block_unsafe_globals(L, globals);
   restrict_os_string_math(L, globals);
+  install_library_costs(L, globals);
   install_rng_object(L);
 
   lua_newtable(L);
@@ -403,7 +490,9 @@ EngineContext& context_of(lua_State* L) {
 }
 
 Engine::Engine(std::string name, const LuaLimits& limits, const Params& params)
-    : name_(std::move(name)), instruction_limit_(limits.instruction_limit) {
+    : name_(std::move(name)),
+      instruction_limit_(limits.instruction_limit),
+      time_limit_ms_(limits.time_limit_ms) {
   ctx_.limit = static_cast<std::size_t>(limits.memory_limit_mb) << 20;
   ctx_.chunkname = "@" + name_;
   L_ = lua_newstate(limited_alloc, &ctx_);
@@ -411,6 +500,7 @@ Engine::Engine(std::string name, const LuaLimits& limits, const Params& params)
     throw Error(ErrorCode::script,
                 "lua script '" + name_ + "': cannot create a Lua state within the memory limit",
                 name_);
+  ctx_.state = L_;
   try {
     protected_call(setup_body, const_cast<Params*>(&params), 0, "(sandbox set-up)", nullptr);
   } catch (...) {
@@ -449,21 +539,30 @@ void Engine::protected_call(lua_CFunction body, void* payload, int nargs, const 
   ctx_.rng = rng;
   ctx_.error_line = 0;
   ctx_.in_error_path = false;
-  ctx_.killed = false;
+  ctx_.stop = EngineContext::Stop::none;
   ctx_.executed = 0;
+  ctx_.time_limit_ms = time_limit_ms_;
+  ctx_.clock_started = false;
+  ctx_.next_clock_check = kClockCheckEvery;
+  ctx_.allocated_since_check = 0;
+  ctx_.budget = 0;
   if (instruction_limit_ > 0) {
     const std::int64_t scale = std::max<std::int64_t>(1, budget_scale);
     ctx_.budget = scale > std::numeric_limits<std::int64_t>::max() / instruction_limit_
                       ? std::numeric_limits<std::int64_t>::max()
                       : instruction_limit_ * scale;
-    ctx_.interval = static_cast<int>(std::min<std::int64_t>(ctx_.budget, 1000));
+  }
+  if (ctx_.budget > 0 || time_limit_ms_ > 0) {
+    ctx_.interval =
+        static_cast<int>(ctx_.budget > 0 ? std::min<std::int64_t>(ctx_.budget, 1000) : 1000);
     lua_sethook(L, count_hook, LUA_MASKCOUNT, ctx_.interval);  // also restarts the count
   } else {
-    ctx_.budget = 0;
     lua_sethook(L, nullptr, 0, 0);
   }
+  ctx_.in_call = true;
 
   const int status = lua_pcall(L, nargs, 0, base + 1);
+  ctx_.in_call = false;
   ctx_.rng = nullptr;
   ctx_.payload = nullptr;
   if (status == LUA_OK) {

@@ -8,6 +8,7 @@
 // object with a destructor, since a Lua error longjmps out of them.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <lua.hpp>
@@ -32,11 +33,24 @@ struct EngineContext {
   bool in_error_path = false;
   std::uint64_t allocations = 0;  // blocks created or grown, for speed diagnostics
 
-  // Instructions: budget of the current call (0 = unlimited), counted by the hook.
+  // Instructions: budget of the current call (0 = unlimited), counted by the
+  // hook; library calls add their cost (charge_work) to `executed` too.
   std::int64_t budget = 0;
   std::int64_t executed = 0;
   int interval = 1000;
-  bool killed = false;
+  enum class Stop { none, instructions, time };
+  Stop stop = Stop::none;  // once set, every further instruction raises again
+
+  // Wall clock: the limit of the current call (0 = none). The clock is read
+  // when `executed` reaches `next_clock_check` or after `allocated_since_check`
+  // bytes, and starts at its first reading, so short calls never read it.
+  std::int64_t time_limit_ms = 0;
+  std::int64_t next_clock_check = 0;
+  std::size_t allocated_since_check = 0;
+  bool clock_started = false;
+  std::chrono::steady_clock::time_point deadline{};
+  lua_State* state = nullptr;  // for the allocator, which may stop the call via the hook
+  bool in_call = false;
 
   // The generator of the current call (initial_state, step, ...), else null.
   Rng* rng = nullptr;
@@ -49,6 +63,16 @@ struct EngineContext {
 };
 
 EngineContext& context_of(lua_State* L);
+
+// Charges `cost` (about one unit per byte copied or scanned, or per pattern
+// step) of the library function `function` ("string.rep") to the budget of
+// the current call. Raises a Lua error naming the function when the budget
+// cannot pay for it, or when the time limit has passed.
+void charge_work(lua_State* L, std::int64_t cost, const char* function);
+
+// Replaces the string, table and utf8 functions whose work grows with their
+// input by wrappers that charge it first (library_costs.cpp).
+void install_library_costs(lua_State* L, int globals);
 
 class Engine {
  public:
@@ -93,6 +117,7 @@ class Engine {
   lua_State* L_ = nullptr;
   std::string name_;
   std::int64_t instruction_limit_ = 0;
+  std::int64_t time_limit_ms_ = 0;
 };
 
 }  // namespace labecop::lua_detail

@@ -472,7 +472,8 @@ TEST(LuaModel, RegistryLoadsScriptsThroughTheLoader) {
   ASSERT_NE(registry.script_loader(), nullptr);
   std::vector<std::string> options;
   for (const auto& spec : registry.script_loader()->options) options.push_back(spec.name);
-  EXPECT_EQ(options, (std::vector<std::string>{"memory_limit_mb", "instruction_limit"}));
+  EXPECT_EQ(options,
+            (std::vector<std::string>{"memory_limit_mb", "instruction_limit", "time_limit_ms"}));
   ModelSpec spec = file_spec(example("light_dark_1d.lua"));
   spec.script_options.set("memory_limit_mb", std::int64_t{32});
   const auto factory = registry.make_model(spec);

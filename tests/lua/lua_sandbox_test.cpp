@@ -220,8 +220,9 @@ TEST(LuaSandbox, EndlessTailRecursion) {
 }
 
 TEST(LuaSandbox, MemoryBombStopsAtTheMemoryLimit) {
-  const auto spec = source_spec(
-      model_with("local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 100) .. i end"), 0, 16);
+  const auto spec =
+      source_spec(model_with("local t = {} for i = 1, 1e9 do t[i] = string.rep('x', 100) .. i end"),
+                  1000000000, 16);
   const auto model = load_lua_model(spec)->create_lua();
   Rng rng(1);
   double s = 0, sn, o;
@@ -238,7 +239,8 @@ TEST(LuaSandbox, MemoryBombStopsAtTheMemoryLimit) {
 }
 
 TEST(LuaSandbox, OneHugeAllocationIsRefused) {
-  const auto err = step_error(source_spec(model_with("local s = string.rep('x', 2^30)"), 0, 16));
+  const auto err =
+      step_error(source_spec(model_with("local s = string.rep('x', 2^30)"), 1LL << 40, 16));
   EXPECT_ERROR(err, ErrorCode::script, "memory limit of 16 MB exceeded");
 }
 
@@ -279,6 +281,119 @@ TEST(LuaSandbox, RunStopsCleanlyAndReportsTheError) {
   const RunResult r = simulate_run(*model, planner, options, 1);
   EXPECT_EQ(r.terminal_reason, "error");
   EXPECT_NE(r.error.find("bad_model.lua:4: broken on call 4"), std::string::npos) << r.error;
+}
+
+// ---- library calls and the clock (docs/lua-models.md, "Limits") ---------------------
+
+TEST(LuaLibraryCosts, StringRepInALoopStopsAtTheLimit) {
+  const auto err = step_error(
+      source_spec(model_with("for i = 1, 1e9 do local x = string.rep('x', 1e7) end " + kGoodStep)));
+  EXPECT_ERROR(err, ErrorCode::script,
+               "bad_model.lua:4: instruction limit of 10000000 exceeded in string.rep (this call "
+               "would cost about 20000000:");
+  EXPECT_EQ(err->line(), 4);
+  EXPECT_NE(std::string(err->what()).find("stack traceback"), std::string::npos);
+}
+
+TEST(LuaLibraryCosts, RepeatingTheEmptyStringCostsOnePerCopy) {
+  const auto err = step_error(source_spec(model_with("local x = ('').rep('', 1e15)")));
+  EXPECT_ERROR(err, ErrorCode::script,
+               "instruction limit of 10000000 exceeded in string.rep (this call would cost about "
+               "1000000000000000:");
+}
+
+TEST(LuaLibraryCosts, BacktrackingPatternIsRefusedBeforeItRuns) {
+  const auto err = step_error(source_spec(
+      model_with("local x = string.find(('a'):rep(5000), ('a-'):rep(20) .. 'b') " + kGoodStep)));
+  EXPECT_ERROR(err, ErrorCode::script, "instruction limit of 10000000 exceeded in string.find");
+  EXPECT_EQ(err->line(), 4);
+}
+
+// One repetition item on an n-byte subject: n + m + (n + 1) starts x (n + 1) lengths.
+TEST(LuaLibraryCosts, PatternCostIsTheBacktrackingBound) {
+  const auto refused =
+      step_error(source_spec(model_with("local x = ('a'):rep(1000):find('a*b')"), 1000000));
+  EXPECT_ERROR(refused, ErrorCode::script,
+               "instruction limit of 1000000 exceeded in string.find (this call would cost about "
+               "1003004:");
+  EXPECT_FALSE(step_error(
+      source_spec(model_with("local x = ('a'):rep(900):find('a*b') " + kGoodStep), 1000000)));
+  // Anchored: one start only; plain: a substring search.
+  EXPECT_FALSE(step_error(
+      source_spec(model_with("local x = ('a'):rep(5000):match('^a*b') " + kGoodStep), 1000000)));
+  EXPECT_FALSE(step_error(source_spec(
+      model_with("local x = ('a'):rep(5000):find('a*b', 1, true) " + kGoodStep), 1000000)));
+}
+
+TEST(LuaLibraryCosts, EveryChargedFunctionStillWorks) {
+  const auto spec = source_spec(model_with(
+      "local t = { 3, 1, 2 } table.sort(t) table.insert(t, 1, 0) table.remove(t, 1) "
+      "local joined = table.concat(t, ',') .. string.format('%d', #('x'):rep(3, '-')) "
+      "local n = select('#', table.unpack(t)) + utf8.len('ab') + #('AbC'):lower():upper() "
+      "for w in ('a b'):gmatch('%a') do n = n + 1 end "
+      "local g = ('a b'):gsub('%s+', '') .. ('ab'):reverse() .. ('abc'):sub(2) "
+      "return n, #joined + #g + ('abc'):byte(1) + #string.pack('i4', 7), -1.0, false"));
+  const auto model = load_lua_model(spec)->create_lua();
+  Rng rng(1);
+  double s = 0, sn = 0, o = 0;
+  model->step({&s, 1}, 0, rng, {&sn, 1}, {&o, 1});
+  EXPECT_EQ(sn, 3 + 2 + 3 + 2);          // unpack, utf8.len, lower/upper, gmatch
+  EXPECT_EQ(o, 6 + 2 + 2 + 2 + 97 + 4);  // "1,2,35"; "ab" "ba" "bc"; byte of a; 4 bytes
+}
+
+TEST(LuaLibraryCosts, ArgumentErrorsStillNameTheFunction) {
+  const auto err = step_error(source_spec(model_with("local x = string.rep('x', {})")));
+  EXPECT_ERROR(err, ErrorCode::script, "bad_model.lua:4: bad argument #2 to 'rep'");
+}
+
+TEST(LuaLibraryCosts, PcallAroundARefusedCallDoesNotSwallowTheStop) {
+  const auto err = step_error(source_spec(
+      model_with("while true do pcall(string.rep, 'x', 1e12) end " + kGoodStep), 100000));
+  EXPECT_ERROR(err, ErrorCode::script, "instruction limit of 100000 exceeded");
+  EXPECT_EQ(err->line(), 4);
+}
+
+TEST(LuaTimeLimit, EndlessLoopWithoutInstructionLimitStopsAtTheTimeLimit) {
+  auto spec = source_spec(model_with("local i = 0 while true do i = i + 1 end"));
+  spec.script_options.set("instruction_limit", std::int64_t{0});
+  spec.script_options.set("time_limit_ms", std::int64_t{50});
+  const auto err = step_error(spec);
+  EXPECT_ERROR(err, ErrorCode::script,
+               "model function 'step': bad_model.lua:4: time_limit_ms of 50 ms exceeded (an "
+               "endless loop or a slow library call? raise time_limit_ms if the work is real)");
+  EXPECT_EQ(err->line(), 4);
+  EXPECT_NE(std::string(err->what()).find("stack traceback"), std::string::npos);
+}
+
+TEST(LuaTimeLimit, ThePcallOfTheScriptCannotSwallowIt) {
+  auto spec = source_spec(model_with("while true do pcall(function() while true do end end) end"));
+  spec.script_options.set("instruction_limit", std::int64_t{0});
+  spec.script_options.set("time_limit_ms", std::int64_t{50});
+  EXPECT_ERROR(step_error(spec), ErrorCode::script, "time_limit_ms of 50 ms exceeded");
+}
+
+TEST(LuaTimeLimit, TheMainChunkIsTimedToo) {
+  auto spec = source_spec(model_with(kGoodStep, "return 0.0", "while true do end"));
+  spec.script_options.set("instruction_limit", std::int64_t{0});
+  spec.script_options.set("time_limit_ms", std::int64_t{50});
+  const auto err = load_error(spec);
+  EXPECT_ERROR(err, ErrorCode::script, "(main chunk): bad_model.lua:9: time_limit_ms of 50 ms");
+}
+
+TEST(LuaTimeLimit, IsAModelOptionWithItsRange) {
+  auto spec = source_spec(model_with(kGoodStep));
+  spec.script_options.set("time_limit_ms", std::int64_t{-1});
+  EXPECT_ERROR(load_error(spec), ErrorCode::config, "time_limit_ms");
+  EXPECT_EQ(LuaLimits{}.time_limit_ms, 10000);
+}
+
+TEST(LuaErrors, ADirectoryIsNotAScript) {
+  ModelSpec spec;
+  spec.script_path = "/";
+  EXPECT_ERROR(load_error(spec), ErrorCode::invalid,
+               "the Lua script '/' is a directory; give the path of a .lua file");
+  spec.script_path = "/dev/zero";
+  EXPECT_ERROR(load_error(spec), ErrorCode::invalid, "is not a regular file");
 }
 
 // ---- errors: line, function, traceback ----------------------------------------------

@@ -27,9 +27,10 @@ namespace labecop {
 struct LuaLimits {
   std::int64_t memory_limit_mb = 256;         // per lua_State, including the script's data
   std::int64_t instruction_limit = 10000000;  // VM instructions per model-function call; 0 = none
+  std::int64_t time_limit_ms = 10000;         // wall-clock time per model-function call; 0 = none
 };
 
-// The ParamTable of the limits (memory_limit_mb, instruction_limit).
+// The ParamTable of the limits (memory_limit_mb, instruction_limit, time_limit_ms).
 ParamTable lua_limit_params();
 LuaLimits lua_limits_from(const Params& resolved_options);
 
