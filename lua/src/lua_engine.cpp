@@ -57,6 +57,7 @@ void stop_call(lua_State* L, EngineContext& c, Stop reason) {
 // Raises the error of the stop at the position of stack level `level`.
 void raise_stop(lua_State* L, EngineContext& c, int level) {
   c.in_error_path = true;
+  luaL_checkstack(L, 4, nullptr);  // a library call may have filled its frame with results
   luaL_where(L, level);
   if (c.stop == Stop::time)
     lua_pushfstring(L,
@@ -132,11 +133,19 @@ void charge_work(lua_State* L, std::int64_t cost, const char* function) {
     c.executed = c.budget;
     stop_call(L, c, Stop::instructions);
     c.in_error_path = true;
-    luaL_error(L,
-               "instruction limit of %I exceeded in %s (this call would cost about %I: one per "
-               "byte or pattern step, see docs/lua-models.md; raise instruction_limit if the work "
-               "is real)",
-               static_cast<LUAI_UACINT>(c.budget), function, static_cast<LUAI_UACINT>(cost));
+    luaL_checkstack(L, 4, nullptr);
+    luaL_where(L, 1);
+    lua_pushfstring(L, "instruction limit of %I exceeded in %s (this call ",
+                    static_cast<LUAI_UACINT>(c.budget), function);
+    if (cost == std::numeric_limits<std::int64_t>::max())
+      lua_pushliteral(L, "could cost over 2^63");
+    else
+      lua_pushfstring(L, "would cost about %I", static_cast<LUAI_UACINT>(cost));
+    lua_pushliteral(L,
+                    ": one per byte or pattern step, see docs/lua-models.md; raise "
+                    "instruction_limit if the work is real)");
+    lua_concat(L, 4);
+    lua_error(L);
   }
   c.executed = saturating_add(c.executed, cost);
   if (c.time_limit_ms > 0 && c.executed >= c.next_clock_check && time_is_up(c)) {
@@ -507,6 +516,15 @@ Engine::Engine(std::string name, const LuaLimits& limits, const Params& params)
     lua_close(L_);
     throw;
   }
+  // Lua shortens long chunk names to ".../tail" in its messages; an empty
+  // chunk of the same name tells how, so fail() can restore the full path.
+  if (luaL_loadbufferx(L_, "", 0, ctx_.chunkname.c_str(), "t") == LUA_OK) {
+    lua_Debug ar;
+    lua_getinfo(L_, ">S", &ar);
+    short_source_ = ar.short_src;
+  } else {
+    lua_pop(L_, 1);
+  }
 }
 
 Engine::~Engine() { lua_close(L_); }
@@ -585,7 +603,16 @@ void Engine::fail(ErrorCode code, const std::string& function, const std::string
   std::string where =
       !function.empty() && function.front() == '(' ? function : "model function '" + function + "'";
   if (!defined_at.empty()) where += " (defined at " + defined_at + ")";
-  throw Error(code, "lua script '" + name_ + "', " + where + ": " + what, name_, line);
+  throw Error(code, "lua script '" + name_ + "', " + with_full_path(where + ": " + what), name_,
+              line);
+}
+
+std::string Engine::with_full_path(std::string text) const {
+  if (short_source_.empty() || short_source_ == name_) return text;
+  for (std::size_t at = text.find(short_source_); at != std::string::npos;
+       at = text.find(short_source_, at + name_.size()))
+    text.replace(at, short_source_.size(), name_);
+  return text;
 }
 
 std::string Engine::where_defined(int ref, int* line) const {

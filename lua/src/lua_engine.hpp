@@ -118,6 +118,10 @@ class Engine {
   std::string name_;
   std::int64_t instruction_limit_ = 0;
   std::int64_t time_limit_ms_ = 0;
+  std::string short_source_;  // the script's name as Lua shows it, maybe ".../tail"
+
+  // `text` with Lua's shortened script name replaced by the full one.
+  std::string with_full_path(std::string text) const;
 };
 
 }  // namespace labecop::lua_detail

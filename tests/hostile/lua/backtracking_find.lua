@@ -1,0 +1,13 @@
+-- hostile: a pattern with 20 lazy repetitions on a 5000-byte subject
+local M = { name = "hostile", state_dim = 1, obs_dim = 1, actions = { "left", "right" },
+      discount = 0.9, max_steps = 3 }
+function M.initial_state(rng) return rng:uniform() end
+function M.step(s, a, rng)
+  local x = string.find(("a"):rep(5000), ("a-"):rep(20) .. "b")
+  return s[1], s[1], -1.0, false
+end
+function M.obs_log_density(s, a, o)
+  local z = o[1] - s[1]
+  return -0.5 * z * z
+end
+return M
