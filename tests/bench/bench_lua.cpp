@@ -5,7 +5,7 @@
 // shipped (with predict_gaussian_observation, so LABECOP re-weights from its
 // cache); "lua_batch" drops that function (LABECOP calls the script's
 // obs_log_density_batch once per depth); "nolimit" runs without the
-// instruction-count hook (instruction_limit = 0).
+// instruction-count hook (instruction_limit = 0 and time_limit_ms = 0).
 #include <benchmark/benchmark.h>
 
 #include <fstream>
@@ -39,7 +39,10 @@ std::unique_ptr<Model> make_model(int variant) {
     spec.script_source.replace(spec.script_source.find(hook), hook.size(),
                                "local function unused_prediction");
   }
-  if (variant == lua_nolimit) spec.script_options.set("instruction_limit", std::int64_t{0});
+  if (variant == lua_nolimit) {
+    spec.script_options.set("instruction_limit", std::int64_t{0});
+    spec.script_options.set("time_limit_ms", std::int64_t{0});
+  }
   return load_lua_model(spec)->create();
 }
 

@@ -387,6 +387,15 @@ TEST(LuaTimeLimit, IsAModelOptionWithItsRange) {
   EXPECT_EQ(LuaLimits{}.time_limit_ms, 10000);
 }
 
+// Lua shortens chunk names over 60 characters to ".../tail"; messages show the full path.
+TEST(LuaErrors, LongScriptPathsAreShownInFull) {
+  auto spec = source_spec(model_with("error('deep')"));
+  spec.script_path = "/a/long/directory/name/that/goes/on/and/on/for/more/than/sixty/bytes/m.lua";
+  const auto err = step_error(spec);
+  EXPECT_ERROR(err, ErrorCode::script, "'step': " + spec.script_path + ":4: deep");
+  EXPECT_EQ(std::string(err->what()).find("..."), std::string::npos) << err->what();
+}
+
 TEST(LuaErrors, ADirectoryIsNotAScript) {
   ModelSpec spec;
   spec.script_path = "/";
