@@ -201,7 +201,7 @@ Cost unpack_cost(lua_State* L) {
 // ---- the wrappers ----------------------------------------------------------
 
 struct Charged {
-  const char* library;
+  const char* library;  // a field of the global table (LUA_GNAME: the table itself)
   const char* name;
   const char* shown;  // "string.rep", for messages
   Cost (*cost)(lua_State* L);
@@ -229,6 +229,7 @@ constexpr Charged kCharged[] = {
     {LUA_UTF8LIBNAME, "len", "utf8.len", first_argument_bytes},
     {LUA_UTF8LIBNAME, "codepoint", "utf8.codepoint", first_argument_bytes},
     {LUA_UTF8LIBNAME, "offset", "utf8.offset", first_argument_bytes},
+    {LUA_GNAME, "tonumber", "tonumber", first_argument_bytes},
 };
 
 // Upvalues: the original C function, the Charged entry. The original runs in

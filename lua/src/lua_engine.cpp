@@ -19,8 +19,11 @@ using Stop = EngineContext::Stop;
 // How often the wall clock is read: every this many instructions (or units
 // charged by library calls), and after this many bytes allocated, so that a
 // loop of allocating instructions (`s = s .. s`) cannot outrun the check.
+// With a large heap, single instructions can be slow (comparing two long
+// strings scans them), so the clock is then read ten times as often.
 constexpr std::int64_t kClockCheckEvery = 10000;
 constexpr std::size_t kClockCheckBytes = std::size_t{64} << 20;
+constexpr std::size_t kLargeHeap = std::size_t{16} << 20;
 
 std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
   return a > std::numeric_limits<std::int64_t>::max() - b ? std::numeric_limits<std::int64_t>::max()
@@ -32,7 +35,8 @@ std::int64_t saturating_add(std::int64_t a, std::int64_t b) {
 // call's time is up.
 bool time_is_up(EngineContext& c) {
   const auto now = std::chrono::steady_clock::now();
-  c.next_clock_check = saturating_add(c.executed, kClockCheckEvery);
+  c.next_clock_check =
+      saturating_add(c.executed, c.used >= kLargeHeap ? kClockCheckEvery / 10 : kClockCheckEvery);
   c.allocated_since_check = 0;
   if (!c.clock_started) {
     c.clock_started = true;
