@@ -29,8 +29,14 @@ const ParamBinder<LuaLimits>& lua_limit_binder() {
                    "memory cap of each Lua model instance (its lua_State), in MiB", 1, 1 << 20)
           .integer(&LuaLimits::instruction_limit, "instruction_limit",
                    "Lua VM instructions allowed per model-function call (a batch call over n "
-                   "states gets n times as many; the script's top level 100 times); 0 = no limit",
-                   0);
+                   "states gets n times as many; the script's top level 100 times); string and "
+                   "table library calls are charged about one instruction per byte or pattern "
+                   "step; 0 = no limit",
+                   0)
+          .integer(&LuaLimits::time_limit_ms, "time_limit_ms",
+                   "wall-clock milliseconds allowed per model-function call, checked every 10000 "
+                   "instructions; 0 = no limit",
+                   0, std::int64_t{1} << 40);
   return binder;
 }
 
