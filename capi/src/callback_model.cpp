@@ -1,8 +1,364 @@
 // Host models of the C ABI: a labecop::Model over a table of C callbacks.
+// Every callback's status and numbers are checked where they come back, so a
+// failing host becomes an Error(model) naming the callback, never bad numbers
+// inside a solver.
+#include "callback_model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
 #include "handles.hpp"
 #include "internal.hpp"
 
 using namespace lbc_detail;
+using labecop::Error;
+using labecop::ErrorCode;
+
+namespace {
+
+// The message a failing callback left with lbc_callback_set_error.
+thread_local std::string callback_message;
+
+std::string take_callback_message() {
+  std::string m;
+  m.swap(callback_message);
+  return m;
+}
+
+// What every instance of one lbc_model_create_callbacks shares: the table,
+// its copied strings and arrays, the host's payload and the mutex that
+// serialises calls on a shared payload.
+struct HostTable {
+  lbc_model_callbacks cb{};
+  std::string name;
+  std::vector<std::string> action_names;
+  std::vector<bool> informative;
+  std::vector<double> obs_lo, obs_hi;  // empty: unbounded
+  void* payload = nullptr;
+  mutable std::mutex mutex;
+};
+
+class CallbackModel final : public labecop::Model {
+ public:
+  explicit CallbackModel(std::shared_ptr<const HostTable> table)
+      : table_(std::move(table)), cb_(table_->cb) {
+    if (cb_.payload_clone) {
+      std::lock_guard<std::mutex> lock(table_->mutex);
+      payload_ = cb_.payload_clone(table_->payload);
+      if (!payload_) fail("payload_clone", "returned NULL");
+    } else {
+      payload_ = table_->payload;
+    }
+  }
+  ~CallbackModel() override {
+    if (!cb_.payload_clone || !payload_) return;
+    std::lock_guard<std::mutex> lock(table_->mutex);
+    cb_.payload_free(payload_);
+  }
+  CallbackModel(const CallbackModel&) = delete;
+  CallbackModel& operator=(const CallbackModel&) = delete;
+
+  std::string name() const override { return table_->name; }
+  int state_dim() const override { return cb_.state_dim; }
+  int obs_dim() const override { return cb_.obs_dim; }
+  int num_actions() const override { return cb_.num_actions; }
+  std::string action_name(int action) const override {
+    if (action < 0 || action >= cb_.num_actions)
+      throw Error(ErrorCode::invalid, "bad action index " + std::to_string(action));
+    return table_->action_names[static_cast<std::size_t>(action)];
+  }
+  double discount() const override { return cb_.discount; }
+  int max_steps() const override { return cb_.max_steps; }
+
+  void sample_initial_state(labecop::Rng& rng, std::span<double> s) const override {
+    lbc_rng view{&rng, nullptr};
+    call("sample_initial_state",
+         [&] { return cb_.sample_initial_state(payload_, &view, s.data()); });
+    check_finite("sample_initial_state", "state", s);
+  }
+
+  labecop::StepResult step(std::span<const double> s, int action, labecop::Rng& rng,
+                           std::span<double> s_next, std::span<double> o) const override {
+    lbc_rng view{&rng, nullptr};
+    double reward = 0.0;
+    int terminal = 0;
+    call("step", [&] {
+      return cb_.step(payload_, s.data(), action, &view, s_next.data(), o.data(), &reward,
+                      &terminal);
+    });
+    if (!std::isfinite(reward)) fail("step", "gave reward " + number_text(reward));
+    check_finite("step", "next_state", s_next);
+    check_finite("step", "obs", o);
+    return {reward, terminal != 0};
+  }
+
+  double obs_log_density(std::span<const double> s_next, int action,
+                         std::span<const double> o) const override {
+    double value = 0.0;
+    call("obs_log_density",
+         [&] { return cb_.obs_log_density(payload_, s_next.data(), action, o.data(), &value); });
+    check_density("obs_log_density", value);
+    return value;
+  }
+
+  void obs_log_density_batch(std::span<const double> states, int action, std::span<const double> o,
+                             std::span<double> out) const override {
+    if (cb_.obs_log_density_batch) {
+      call("obs_log_density_batch", [&] {
+        return cb_.obs_log_density_batch(payload_, states.data(), out.size(), action, o.data(),
+                                         out.data());
+      });
+      for (double v : out) check_density("obs_log_density_batch", v);
+      return;
+    }
+    // One lock for the whole batch rather than one per state.
+    const auto dim = static_cast<std::size_t>(cb_.state_dim);
+    call("obs_log_density", [&] {
+      for (std::size_t i = 0; i < out.size(); ++i)
+        if (int rc =
+                cb_.obs_log_density(payload_, states.data() + i * dim, action, o.data(), &out[i]))
+          return rc;
+      return 0;
+    });
+    for (double v : out) check_density("obs_log_density", v);
+  }
+
+  bool predict_gaussian_observation(std::span<const double> s_next, int action,
+                                    std::span<double> mean, std::span<double> std) const override {
+    if (!cb_.predict_gaussian_observation) return false;
+    int is_gaussian = 0;
+    call("predict_gaussian_observation", [&] {
+      return cb_.predict_gaussian_observation(payload_, s_next.data(), action, mean.data(),
+                                              std.data(), &is_gaussian);
+    });
+    if (!is_gaussian) return false;
+    check_finite("predict_gaussian_observation", "mean", mean);
+    for (double sd : std)
+      if (!(sd > 0.0) || !std::isfinite(sd))
+        fail("predict_gaussian_observation", "gave std " + number_text(sd) + " (must be > 0)");
+    return true;
+  }
+
+  bool is_terminal(std::span<const double> s) const override {
+    if (!cb_.is_terminal) return false;
+    int terminal = 0;
+    call("is_terminal", [&] { return cb_.is_terminal(payload_, s.data(), &terminal); });
+    return terminal != 0;
+  }
+
+  bool is_observation_informative(int action) const override {
+    return table_->informative[static_cast<std::size_t>(action)];
+  }
+
+  bool has_heuristic() const override { return cb_.heuristic != nullptr; }
+  double heuristic(std::span<const double> s, int a_prev, int depth) const override {
+    if (!cb_.heuristic) return Model::heuristic(s, a_prev, depth);
+    return checked_value("heuristic", [&](double* v) {
+      return cb_.heuristic(payload_, s.data(), a_prev, depth, v);
+    });
+  }
+
+  int rollout_action(std::span<const double> s, labecop::Rng& rng) const override {
+    if (!cb_.rollout_action) return -1;
+    lbc_rng view{&rng, nullptr};
+    int action = -1;
+    call("rollout_action", [&] { return cb_.rollout_action(payload_, s.data(), &view, &action); });
+    if (action < -1 || action >= cb_.num_actions)
+      fail("rollout_action", "gave action " + std::to_string(action) + " (valid: -1 .. " +
+                                 std::to_string(cb_.num_actions - 1) + ")");
+    return action;
+  }
+
+  void observation_bounds(std::span<double> lo, std::span<double> hi) const override {
+    if (table_->obs_lo.empty()) return Model::observation_bounds(lo, hi);
+    std::copy(table_->obs_lo.begin(), table_->obs_lo.end(), lo.begin());
+    std::copy(table_->obs_hi.begin(), table_->obs_hi.end(), hi.begin());
+  }
+
+  std::size_t sample_consistent_states(int action, std::span<const double> o, std::size_t n,
+                                       labecop::Rng& rng, std::span<double> out) const override {
+    if (!cb_.sample_consistent_states) return 0;
+    lbc_rng view{&rng, nullptr};
+    std::size_t written = 0;
+    call("sample_consistent_states", [&] {
+      return cb_.sample_consistent_states(payload_, action, o.data(), n, &view, out.data(),
+                                          &written);
+    });
+    if (written > n)
+      fail("sample_consistent_states", "wrote " + std::to_string(written) +
+                                           " states, more than the " + std::to_string(n) +
+                                           " asked for");
+    check_finite("sample_consistent_states", "states",
+                 out.first(written * static_cast<std::size_t>(cb_.state_dim)));
+    return written;
+  }
+
+  bool has_stochastic_transitions() const override { return cb_.deterministic_transitions == 0; }
+
+  bool reward_bounds(double& r_min, double& r_max) const override {
+    if (!cb_.has_reward_bounds) return false;
+    r_min = cb_.reward_min;
+    r_max = cb_.reward_max;
+    return true;
+  }
+
+  bool has_despot_upper_bound() const override { return cb_.despot_upper_bound != nullptr; }
+  double despot_upper_bound(std::span<const double> s) const override {
+    if (!cb_.despot_upper_bound) return Model::despot_upper_bound(s);
+    return checked_value("despot_upper_bound",
+                         [&](double* v) { return cb_.despot_upper_bound(payload_, s.data(), v); });
+  }
+
+  bool has_particle_lower_bound() const override { return cb_.particle_lower_bound != nullptr; }
+  double particle_lower_bound(std::span<const double> s) const override {
+    if (!cb_.particle_lower_bound) return Model::particle_lower_bound(s);
+    return checked_value("particle_lower_bound", [&](double* v) {
+      return cb_.particle_lower_bound(payload_, s.data(), v);
+    });
+  }
+  int particle_lower_bound_action() const override { return cb_.particle_lower_bound_action; }
+
+ private:
+  // Runs one callback (serialised when the payload is shared) and turns a
+  // nonzero status into an Error naming it.
+  template <class Fn>
+  void call(const char* callback, Fn&& fn) const {
+    int rc = 0;
+    if (cb_.payload_clone) {
+      rc = fn();
+    } else {
+      std::lock_guard<std::mutex> lock(table_->mutex);
+      rc = fn();
+    }
+    if (rc != 0) {
+      const std::string message = take_callback_message();
+      fail(callback, "returned " + std::to_string(rc) + (message.empty() ? "" : ": " + message));
+    }
+  }
+
+  template <class Fn>
+  double checked_value(const char* callback, Fn&& fn) const {
+    double value = 0.0;
+    call(callback, [&] { return fn(&value); });
+    if (!std::isfinite(value)) fail(callback, "gave value " + number_text(value));
+    return value;
+  }
+
+  [[noreturn]] void fail(const char* callback, const std::string& what) const {
+    throw Error(ErrorCode::model,
+                "host model '" + table_->name + "': callback " + callback + " " + what);
+  }
+
+  void check_density(const char* callback, double value) const {
+    if (std::isnan(value) || value == std::numeric_limits<double>::infinity())
+      fail(callback, "gave log-density " + number_text(value) + " (NaN and +inf are invalid)");
+  }
+
+  void check_finite(const char* callback, const char* what, std::span<const double> values) const {
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (!std::isfinite(values[i]))
+        fail(callback, std::string("gave a non-finite ") + what + " value " +
+                           number_text(values[i]) + " at index " + std::to_string(i));
+  }
+
+  static std::string number_text(double x) {
+    if (std::isnan(x)) return "NaN";
+    if (std::isinf(x)) return x > 0 ? "+inf" : "-inf";
+    return std::to_string(x);
+  }
+
+  std::shared_ptr<const HostTable> table_;
+  const lbc_model_callbacks& cb_;
+  void* payload_ = nullptr;
+};
+
+class CallbackModelFactory final : public labecop::ModelFactory {
+ public:
+  explicit CallbackModelFactory(std::shared_ptr<const HostTable> table)
+      : table_(std::move(table)) {}
+  std::unique_ptr<labecop::Model> create() const override {
+    return std::make_unique<CallbackModel>(table_);
+  }
+
+ private:
+  std::shared_ptr<const HostTable> table_;
+};
+
+[[noreturn]] void bad_table(const std::string& what) {
+  throw Error(ErrorCode::invalid, "lbc_model_create_callbacks: " + what);
+}
+
+void check_table(const lbc_model_callbacks& cb) {
+  if (cb.struct_size < sizeof(lbc_model_callbacks))
+    bad_table("struct_size " + std::to_string(cb.struct_size) +
+              " is not a size lbc_model_callbacks_init sets; call it first");
+  if (cb.struct_size > sizeof(lbc_model_callbacks))
+    bad_table("struct_size " + std::to_string(cb.struct_size) +
+              " is newer than this library's lbc_model_callbacks (" +
+              std::to_string(sizeof(lbc_model_callbacks)) + " bytes)");
+  if (!cb.name || !*cb.name) bad_table("name is NULL or empty");
+  if (cb.state_dim <= 0) bad_table("state_dim must be > 0, not " + std::to_string(cb.state_dim));
+  if (cb.obs_dim <= 0) bad_table("obs_dim must be > 0, not " + std::to_string(cb.obs_dim));
+  if (cb.num_actions <= 0)
+    bad_table("num_actions must be > 0, not " + std::to_string(cb.num_actions));
+  if (!(cb.discount > 0.0 && cb.discount <= 1.0))
+    bad_table("discount must be in (0, 1], not " + std::to_string(cb.discount));
+  if (cb.max_steps <= 0) bad_table("max_steps must be > 0, not " + std::to_string(cb.max_steps));
+  if (!cb.sample_initial_state) bad_table("the required callback sample_initial_state is NULL");
+  if (!cb.step) bad_table("the required callback step is NULL");
+  if (!cb.obs_log_density) bad_table("the required callback obs_log_density is NULL");
+  if (cb.payload_clone && !cb.payload_free)
+    bad_table("payload_clone is set but payload_free is NULL");
+  if (cb.has_reward_bounds && !(std::isfinite(cb.reward_min) && std::isfinite(cb.reward_max) &&
+                                cb.reward_min <= cb.reward_max))
+    bad_table("reward_min and reward_max must be finite with reward_min <= reward_max");
+  if (cb.particle_lower_bound_action < 0 || cb.particle_lower_bound_action >= cb.num_actions)
+    bad_table("particle_lower_bound_action " + std::to_string(cb.particle_lower_bound_action) +
+              " is out of range 0.." + std::to_string(cb.num_actions - 1));
+  if ((cb.observation_lo == nullptr) != (cb.observation_hi == nullptr))
+    bad_table("observation_lo and observation_hi must both be set or both be NULL");
+}
+
+std::shared_ptr<HostTable> copy_table(const lbc_model_callbacks& cb, void* payload) {
+  auto t = std::make_shared<HostTable>();
+  t->cb = cb;
+  t->name = cb.name;
+  t->cb.name = nullptr;  // the copies below replace the host's pointers
+  t->cb.action_names = nullptr;
+  t->cb.observation_informative = nullptr;
+  t->cb.observation_lo = t->cb.observation_hi = nullptr;
+  const auto actions = static_cast<std::size_t>(cb.num_actions);
+  for (std::size_t a = 0; a < actions; ++a) {
+    const char* given = cb.action_names ? cb.action_names[a] : nullptr;
+    if (cb.action_names && !given) bad_table("action_names[" + std::to_string(a) + "] is NULL");
+    std::string action_name = given ? std::string(given) : std::to_string(a);
+    if (!given) action_name.insert(action_name.begin(), 'a');
+    t->action_names.push_back(std::move(action_name));
+    t->informative.push_back(!cb.observation_informative || cb.observation_informative[a] != 0);
+  }
+  if (cb.observation_lo) {
+    const auto dim = static_cast<std::size_t>(cb.obs_dim);
+    t->obs_lo.assign(cb.observation_lo, cb.observation_lo + dim);
+    t->obs_hi.assign(cb.observation_hi, cb.observation_hi + dim);
+  }
+  t->payload = payload;
+  return t;
+}
+
+}  // namespace
+
+namespace lbc_detail {
+
+std::shared_ptr<const labecop::ModelFactory> make_callback_factory(const lbc_model_callbacks& cb,
+                                                                   void* payload) {
+  check_table(cb);
+  return std::make_shared<CallbackModelFactory>(copy_table(cb, payload));
+}
+
+}  // namespace lbc_detail
 
 extern "C" {
 
@@ -12,36 +368,26 @@ LBC_API int lbc_model_callbacks_init(lbc_model_callbacks* cb, size_t size) {
   return LBC_OK;
 }
 
-LBC_API int lbc_model_create_callbacks(lbc_model** out, const lbc_model_callbacks* /*cb*/,
-                                       void* /*payload*/) {
-  if (out) *out = nullptr;
-  return set_error(LBC_EUNSUPPORTED, "lbc_model_create_callbacks: not implemented yet");
+LBC_API int lbc_model_create_callbacks(lbc_model** out, const lbc_model_callbacks* cb,
+                                       void* payload) {
+  return guard([&] {
+    if (!out) return invalid("lbc_model_create_callbacks: out is NULL");
+    *out = nullptr;
+    if (!cb) return invalid("lbc_model_create_callbacks: cb is NULL");
+    std::unique_ptr<lbc_model> m(new lbc_model);
+    m->factory = make_callback_factory(*cb, payload);
+    m->instance = m->factory->create();
+    *out = m.release();
+    return LBC_OK;
+  });
 }
 
-LBC_API void lbc_callback_set_error(const char* /*message*/) {}
-
-LBC_API int lbc_rng_normal(lbc_rng* rng, double* out) {
-  if (!rng || !out) return invalid("lbc_rng_normal: rng or out is NULL");
-  *out = rng->rng.normal();
-  return LBC_OK;
-}
-
-LBC_API int lbc_rng_uint64(lbc_rng* rng, uint64_t* out) {
-  if (!rng || !out) return invalid("lbc_rng_uint64: rng or out is NULL");
-  *out = rng->rng.next_u64();
-  return LBC_OK;
-}
-
-LBC_API int lbc_rng_integer(lbc_rng* rng, int64_t lo, int64_t hi, int64_t* out) {
-  if (!rng || !out) return invalid("lbc_rng_integer: rng or out is NULL");
-  if (lo > hi) return invalid("lbc_rng_integer: lo > hi");
-  *out = rng->rng.integer(lo, hi);
-  return LBC_OK;
-}
-
-LBC_API int lbc_experiment_bind_model(lbc_experiment* /*experiment*/, const char* /*name*/,
-                                      const lbc_model* /*model*/) {
-  return set_error(LBC_EUNSUPPORTED, "lbc_experiment_bind_model: not implemented yet");
+LBC_API void lbc_callback_set_error(const char* message) {
+  try {
+    callback_message = message ? message : "";
+  } catch (...) {
+    // Out of memory: the error is still reported, without the message.
+  }
 }
 
 }  // extern "C"

@@ -15,9 +15,15 @@ namespace {
 
 // Validates; keeps the rendered diagnostics for lbc_experiment_report, and
 // the plan when there is no problem.
+// The registry an experiment plans with: the process-wide one, or its copy
+// with the experiment's host models.
+const labecop::Registry& registry_of(const lbc_experiment* e) {
+  return e->host_registry ? *e->host_registry : registry();
+}
+
 labecop::ConfigCheck validate(lbc_experiment* e, bool deep) {
   labecop::ConfigCheck check = labecop::check_experiment(
-      registry(), labecop::ConfigInput{e->path, e->text, e->overrides}, deep);
+      registry_of(e), labecop::ConfigInput{e->path, e->text, e->overrides}, deep);
   e->report = check.render(true);
   if (check.plan) e->plan = *check.plan;
   return check;
@@ -174,6 +180,19 @@ LBC_API int lbc_experiment_set_command_line(lbc_experiment* experiment, const ch
   });
 }
 
+LBC_API int lbc_experiment_bind_model(lbc_experiment* experiment, const char* name,
+                                      const lbc_model* model) {
+  return guard([&] {
+    if (!experiment || !model)
+      return invalid("lbc_experiment_bind_model: experiment or model is NULL");
+    if (!name || !*name) return invalid("lbc_experiment_bind_model: name is NULL or empty");
+    if (!experiment->host_registry) experiment->host_registry.emplace(registry());
+    experiment->host_registry->add_host_model(name, model->factory);
+    experiment->plan.reset();
+    return LBC_OK;
+  });
+}
+
 LBC_API int lbc_experiment_check(lbc_experiment* experiment, int* n_errors) {
   return guard([&] {
     if (n_errors) *n_errors = 0;
@@ -235,7 +254,7 @@ LBC_API int lbc_experiment_run(lbc_experiment* experiment, lbc_progress_fn progr
       log(LBC_LOG_INFO, "experiment " + experiment->path + ": " +
                             std::to_string(plan.points.size()) + " point(s), " +
                             std::to_string(plan.base.solvers.size()) + " solver(s)");
-    experiment->result = labecop::run_experiment(registry(), plan, options);
+    experiment->result = labecop::run_experiment(registry_of(experiment), plan, options);
     const labecop::ExperimentResult& r = *experiment->result;
     if (r.failed_runs > 0 && log_enabled(LBC_LOG_WARNING))
       log(LBC_LOG_WARNING,

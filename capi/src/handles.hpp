@@ -14,10 +14,15 @@
 #include "labecop/experiment.hpp"
 #include "labecop/model.hpp"
 #include "labecop/planner.hpp"
+#include "labecop/registry.hpp"
 #include "labecop/rng.hpp"
 
+// A generator of the host's (lbc_rng_create), or, for the length of one host
+// model callback, a view onto the solver's own generator: callbacks then draw
+// from the very stream a native model would.
 struct lbc_rng {
-  labecop::Rng rng;
+  labecop::Rng* stream;
+  std::unique_ptr<labecop::Rng> owned;
 };
 
 struct lbc_model {
@@ -45,7 +50,10 @@ struct lbc_experiment {
   std::size_t trace_particles = 100;
   std::string command_line;
   std::atomic<bool> cancel{false};
-  std::string report;                           // rendered diagnostics of the last validation
+  std::string report;  // rendered diagnostics of the last validation
+  // Host models bound by name ([model] host = "NAME"): a copy of the
+  // process-wide registry with them added; empty while none is bound.
+  std::optional<labecop::Registry> host_registry;
   std::optional<labecop::ExperimentPlan> plan;  // loaded once; an override clears it
   std::optional<labecop::ExperimentResult> result;
 };

@@ -1,4 +1,4 @@
-// Random generators and models of the C ABI.
+// Models of the C ABI.
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -37,32 +37,6 @@ int make_model(lbc_model** out, labecop::ModelSpec spec) {
 }  // namespace
 
 extern "C" {
-
-LBC_API int lbc_rng_create(lbc_rng** out, uint64_t seed) {
-  return guard([&] {
-    if (!out) return invalid("lbc_rng_create: out is NULL");
-    *out = new lbc_rng{labecop::Rng(seed)};
-    return LBC_OK;
-  });
-}
-
-LBC_API void lbc_rng_free(lbc_rng* rng) { delete rng; }
-
-LBC_API int lbc_rng_reseed(lbc_rng* rng, uint64_t seed) {
-  if (!rng) return invalid("lbc_rng_reseed: rng is NULL");
-  rng->rng.reseed(seed);
-  return LBC_OK;
-}
-
-LBC_API int lbc_rng_uniform(lbc_rng* rng, double* out) {
-  if (!rng || !out) return invalid("lbc_rng_uniform: rng or out is NULL");
-  *out = rng->rng.uniform();
-  return LBC_OK;
-}
-
-LBC_API uint64_t lbc_derive_seed(uint64_t seed, uint64_t index) {
-  return labecop::derive_seed(seed, index);
-}
 
 LBC_API int lbc_model_create(lbc_model** out, const char* scenario, const char* toml_params) {
   return guard([&] {
@@ -180,7 +154,7 @@ LBC_API int lbc_model_sample_initial_state(const lbc_model* model, lbc_rng* rng,
     std::lock_guard<std::mutex> lock(model->mutex);
     const labecop::Model& m = *model->instance;
     if (int s = check_len(state_len, m.state_dim(), "state")) return s;
-    m.sample_initial_state(rng->rng, {state, state_len});
+    m.sample_initial_state(*rng->stream, {state, state_len});
     return LBC_OK;
   });
 }
@@ -197,8 +171,8 @@ LBC_API int lbc_model_step(const lbc_model* model, const double* state, size_t s
     if (int s = check_len(next_state_len, m.state_dim(), "next_state")) return s;
     if (int s = check_len(obs_len, m.obs_dim(), "obs")) return s;
     if (int s = check_action(m, action)) return s;
-    const labecop::StepResult r =
-        m.step({state, state_len}, action, rng->rng, {next_state, next_state_len}, {obs, obs_len});
+    const labecop::StepResult r = m.step({state, state_len}, action, *rng->stream,
+                                         {next_state, next_state_len}, {obs, obs_len});
     if (!std::isfinite(r.reward))
       return set_error(LBC_EMODEL, "model '" + m.name() + "' returned a non-finite reward");
     if (reward) *reward = r.reward;

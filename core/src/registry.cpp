@@ -51,7 +51,36 @@ const SolverInfo* Registry::find_solver(const std::string& name) const {
   return nullptr;
 }
 
+void Registry::add_host_model(const std::string& name,
+                              std::shared_ptr<const ModelFactory> factory) {
+  for (auto& [bound, f] : host_models_)
+    if (bound == name) {
+      f = std::move(factory);
+      return;
+    }
+  host_models_.emplace_back(name, std::move(factory));
+}
+
+const ModelFactory* Registry::find_host_model(const std::string& name) const {
+  for (const auto& [bound, f] : host_models_)
+    if (bound == name) return f.get();
+  return nullptr;
+}
+
+std::vector<std::string> Registry::host_model_names() const {
+  std::vector<std::string> names;
+  for (const auto& h : host_models_) names.push_back(h.first);
+  return names;
+}
+
 std::shared_ptr<const ModelFactory> Registry::make_model(const ModelSpec& spec) const {
+  if (!spec.host.empty()) {
+    for (const auto& [bound, f] : host_models_)
+      if (bound == spec.host) return f;
+    throw Error(ErrorCode::not_found,
+                "unknown host model '" + spec.host +
+                    "'; bound host models: " + join_names(host_model_names()));
+  }
   if (!spec.script_path.empty() || !spec.script_source.empty()) {
     if (!script_loader_.load)
       throw Error(ErrorCode::unsupported, "this build of labecop has no script models (Lua)");
@@ -61,8 +90,8 @@ std::shared_ptr<const ModelFactory> Registry::make_model(const ModelSpec& spec) 
   if (!info) {
     std::vector<std::string> names;
     for (const auto& s : scenarios_) names.push_back(s.name);
-    throw Error(ErrorCode::not_found, "unknown scenario '" + spec.scenario +
-                                          "'; valid scenarios: " + join_names(names));
+    throw Error(ErrorCode::not_found,
+                "unknown scenario '" + spec.scenario + "'; valid scenarios: " + join_names(names));
   }
   return info->make_factory(spec.params.resolved(info->params, "scenario " + info->name));
 }

@@ -12,3 +12,5 @@ foreach(bench_source ${LABECOP_BENCHES})
   endif()
   target_compile_definitions(${bench_name} PRIVATE LABECOP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()
+# The host-model benchmark plans through the C ABI with the test suite's C model.
+target_link_libraries(bench_callback_model PRIVATE labecop_light_dark_callbacks)

@@ -278,7 +278,8 @@ LBC_API int lbc_model_is_terminal(const lbc_model* model, const double* state, s
 
    Threads: the library makes one model instance per planner, per experiment
    run and per worker thread. With payload_clone every instance gets its own
-   payload (payload_clone(payload), called one call at a time), and the
+   payload (payload_clone(payload); payload_clone and payload_free are
+   called one call at a time, from any thread), and the
    callbacks of different instances may run at the same time on different
    threads; one instance is used by one thread at a time. Without
    payload_clone every instance shares the host's payload and the library

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "labecop/model.hpp"
@@ -21,9 +22,11 @@ struct ScenarioInfo {
   std::function<std::shared_ptr<const ModelFactory>(const Params& params)> make_factory;
 };
 
-// What a model section of an experiment names: a native scenario or a script.
+// What a model section of an experiment names: a native scenario, a script,
+// or a host model bound to the registry by name (Registry::add_host_model).
 struct ModelSpec {
   std::string scenario;       // native scenario name, or empty
+  std::string host;           // a host model's bound name, or empty
   std::string script_path;    // a Lua script file (absolute, or relative to the cwd)
   std::string script_source;  // or the script's text itself (script_path names it in errors)
   Params params;              // [model.params]
@@ -44,11 +47,16 @@ class Registry {
   void add_scenario(ScenarioInfo info);
   void add_solver(SolverInfo info);
   void set_script_loader(ScriptLoader loader) { script_loader_ = std::move(loader); }
+  // A model the embedding program made (a C ABI callback model), under a name
+  // that [model] host = "NAME" refers to; a name bound again is replaced.
+  void add_host_model(const std::string& name, std::shared_ptr<const ModelFactory> factory);
 
   const ScenarioInfo* find_scenario(const std::string& name) const;
   const SolverInfo* find_solver(const std::string& name) const;
   const std::vector<ScenarioInfo>& scenarios() const { return scenarios_; }
   const std::vector<SolverInfo>& solvers() const { return solvers_; }
+  const ModelFactory* find_host_model(const std::string& name) const;
+  std::vector<std::string> host_model_names() const;
   const ScriptLoader* script_loader() const {
     return script_loader_.load ? &script_loader_ : nullptr;
   }
@@ -62,6 +70,7 @@ class Registry {
   std::vector<ScenarioInfo> scenarios_;
   std::vector<SolverInfo> solvers_;
   ScriptLoader script_loader_;
+  std::vector<std::pair<std::string, std::shared_ptr<const ModelFactory>>> host_models_;
 };
 
 // The comma-separated names, for "valid names are ..." messages.

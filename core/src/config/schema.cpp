@@ -60,7 +60,7 @@ std::string home_of(const std::string& key, const std::string& here) {
   static const std::vector<Home> homes = {
       {"[planning]", names_of(planning_table())},
       {"[experiment]", names_of(experiment_table())},
-      {"[model]", {"scenario", "script", "params"}},
+      {"[model]", {"scenario", "script", "host", "params"}},
       {"[[solver]]", {"name", "label"}},
       {"[[sweep]]", {"key", "values"}},
   };

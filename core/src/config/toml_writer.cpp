@@ -118,14 +118,18 @@ std::string ExperimentConfig::effective_toml() const {
   os << "schema = 1\n";
   if (!source.empty()) os << "# from " << source << "\n";
   os << "\n[model]\n";
-  if (!model.scenario.empty()) {
+  if (!model.host.empty()) {
+    os << "host = " << toml_quote(model.host) << "\n";
+  } else if (!model.scenario.empty()) {
     os << "scenario = " << toml_quote(model.scenario) << "\n";
   } else {
     os << "script = " << toml_quote(model.script_path) << "\n";
     write_params(os, model.script_options);
   }
-  os << "\n[model.params]\n";
-  write_params(os, model.params);
+  if (model.host.empty()) {
+    os << "\n[model.params]\n";
+    write_params(os, model.params);
+  }
   for (const auto& s : solvers) {
     os << "\n[[solver]]\nname = " << toml_quote(s.name) << "\nlabel = " << toml_quote(s.label)
        << "\n";

@@ -265,6 +265,10 @@ void Validator::validate_model(const CEntry& model, ValidatedPoint& out) {
   const CEntry* scenario = t.find("scenario");
   const CEntry* script = t.find("script");
   const CEntry* params = t.find("params");
+  if (const CEntry* host = t.find("host")) {
+    validate_host_model(*host, scenario || script || params, out.config);
+    return;
+  }
 
   if (scenario && script) {
     diags_.add(script->key_loc, "[model] names both a scenario and a script; keep one");
@@ -287,7 +291,7 @@ void Validator::validate_model(const CEntry& model, ValidatedPoint& out) {
 // Script options are the [model] keys other than scenario, script and params.
 Params Validator::script_options(const CNode& model, bool is_script) {
   const ScriptLoader* loader = registry_.script_loader();
-  std::vector<std::string> valid = {"scenario", "script", "params"};
+  std::vector<std::string> valid = {"scenario", "script", "host", "params"};
   if (loader)
     for (const auto& o : loader->options) valid.push_back(o.name);
   Params options;
@@ -320,6 +324,29 @@ const ScenarioInfo* Validator::find_scenario(const CEntry& scenario, ExperimentC
   out.model.scenario = *name;
   out.model_name = *name;
   return info;
+}
+
+// A host model (bound by the embedding program) stands alone: it has no
+// parameters of its own to check.
+void Validator::validate_host_model(const CEntry& host, bool has_other_keys,
+                                    ExperimentConfig& out) {
+  const std::string* name = string_of(host, "[model]");
+  if (!name) return;
+  if (has_other_keys)
+    diags_.add(host.key_loc,
+               "[model] with host = \"...\" takes no other key (scenario, script, "
+               "params or script options)");
+  const std::vector<std::string> bound = registry_.host_model_names();
+  if (!registry_.find_host_model(*name)) {
+    diags_.add(host.value.loc, "unknown host model '" + *name + "' (" +
+                                   (bound.empty() ? std::string("no host model is bound; the "
+                                                                "program binds them by name")
+                                                  : "bound host models: " + quoted_list(bound)) +
+                                   ")");
+    return;
+  }
+  out.model.host = *name;
+  out.model_name = *name;
 }
 
 // A script path is relative to the experiment file.

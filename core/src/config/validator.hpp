@@ -49,6 +49,7 @@ class Validator {
   void validate_model(const CEntry& model, ValidatedPoint& out);
   Params script_options(const CNode& model, bool is_script);
   const ScenarioInfo* find_scenario(const CEntry& scenario, ExperimentConfig& out);
+  void validate_host_model(const CEntry& host, bool has_other_keys, ExperimentConfig& out);
   void resolve_script(const CEntry& script, ExperimentConfig& out);
   void model_params(const CEntry& model, const CEntry* params, const ScenarioInfo* info,
                     bool is_script, ModelSpec& spec);
