@@ -20,7 +20,10 @@ LBC_API int lbc_rng_create(lbc_rng** out, uint64_t seed) {
   });
 }
 
-LBC_API void lbc_rng_free(lbc_rng* rng) { delete rng; }
+LBC_API void lbc_rng_free(lbc_rng* rng) {
+  // A callback's view lives on the library's stack: freeing it is ignored.
+  if (rng && rng->owned) delete rng;
+}
 
 LBC_API int lbc_rng_reseed(lbc_rng* rng, uint64_t seed) {
   if (!rng) return invalid("lbc_rng_reseed: rng is NULL");

@@ -287,6 +287,20 @@ static void test_unknown_host(void) {
                 "ld, other)");
   CHECK_OK(lbc_experiment_set(e, "model.host=ld"));
   CHECK_OK(lbc_experiment_check(e, &n_errors));
+  {
+    char config[4096];
+    CHECK_OK(lbc_experiment_effective_config(e, config, sizeof config, NULL));
+    CHECK(strstr(config, "[model]\nhost = \"ld\"\n") != NULL);
+    CHECK(strstr(config, "[model.params]") == NULL);
+  }
+  lbc_experiment_free(e);
+  /* A host model has no parameters. */
+  CHECK_OK(lbc_experiment_open_text(
+      &e, "[model]\nhost = \"ld\"\n[model.params]\nx = 1\n[[solver]]\nname = \"pomcp\"\n",
+      "params.toml"));
+  CHECK_OK(lbc_experiment_bind_model(e, "ld", host));
+  CHECK_STATUS(lbc_experiment_check(e, &n_errors), LBC_ECONFIG);
+  CHECK_MESSAGE("params.toml:2:1: error: [model] with host = \"...\" takes no other key");
   lbc_experiment_free(e);
   lbc_model_free(host);
 }

@@ -144,7 +144,8 @@ typedef struct lbc_rng lbc_rng;
    Errors: LBC_EINVAL (out is NULL). */
 LBC_API int lbc_rng_create(lbc_rng** out, uint64_t seed);
 
-/* Nullable: rng. */
+/* Nullable: rng. The generator a host model callback receives is not
+   yours: freeing it does nothing. */
 LBC_API void lbc_rng_free(lbc_rng* rng);
 
 /* Restarts the generator's stream from seed. Errors: LBC_EINVAL.
@@ -277,17 +278,18 @@ LBC_API int lbc_model_is_terminal(const lbc_model* model, const double* state, s
    for the call only; do not free, reseed or keep it.
 
    Threads: the library makes one model instance per planner, per experiment
-   run and per worker thread. With payload_clone every instance gets its own
-   payload (payload_clone(payload); payload_clone and payload_free are
-   called one call at a time, from any thread), and the
-   callbacks of different instances may run at the same time on different
-   threads; one instance is used by one thread at a time. Without
-   payload_clone every instance shares the host's payload and the library
-   serialises every callback call made on it with one mutex per
-   lbc_model_create_callbacks, so the host needs no locking (but gets no
-   parallel speed-up). Callbacks must not call lbc_planner_* or
-   lbc_experiment_* functions; the lbc_rng_* functions and
-   lbc_callback_set_error are fine.
+   run and per worker thread; one instance is used by one thread at a time.
+   With payload_clone every instance gets its own payload,
+   payload_clone(payload), and the callbacks of different instances may run
+   at the same time on different threads (payload_clone and payload_free are
+   called one at a time, from any thread). Without payload_clone every
+   instance shares the host's payload and the library serialises every
+   callback call on it with one mutex per lbc_model_create_callbacks, so the
+   host needs no locking (and gets no parallel speed-up). Callbacks must not
+   call lbc_model_*, lbc_planner_* or lbc_experiment_* functions (that mutex
+   is not recursive); the lbc_rng_* functions and lbc_callback_set_error are
+   fine. A callback must not unwind: a C++ host catches its exceptions inside
+   and returns nonzero.
 
    Lifetime: payload (and the host's memory it reaches) must stay valid as long
    as the lbc_model or anything made from it (planners, experiments it is bound
