@@ -85,6 +85,7 @@ LBC_STRUCT_VERSION_1(lbc_run_stats)
 LBC_STRUCT_VERSION_1(lbc_result_row)
 LBC_STRUCT_VERSION_1(lbc_registry_entry)
 LBC_STRUCT_VERSION_1(lbc_param_info)
+LBC_STRUCT_VERSION_1(lbc_model_callbacks)
 #undef LBC_STRUCT_VERSION_1
 
 // LBC_OK when `size` is a version of T that this library handles, else
