@@ -1,0 +1,38 @@
+"""labecop: online POMDP planning for continuous observations, over the C ABI of
+liblabecop.so.1 (docs/python.md). Standard library only (ctypes)."""
+from ._library import lib as _lib
+from .errors import (BufferSizeError, CancelledError, ConfigError, FileError, InternalError,
+                     InvalidArgumentError, LabecopError, ModelError, NotFoundError,
+                     OutOfMemoryError, RunFailedError, ScriptError, UnsupportedError)
+from .experiment import ExperimentResult, check_experiment, run_experiment
+from .model import Model, ModelInfo, StepResult
+from .planner import Belief, Planner, PlanStats
+from .rng import Rng
+from .registry import registry
+
+__all__ = ["version", "build_info", "abi_version", "derive_seed", "registry", "Model",
+           "ModelInfo", "StepResult", "Planner", "PlanStats", "Belief", "Rng", "run_experiment",
+           "check_experiment", "ExperimentResult", "LabecopError", "InternalError",
+           "InvalidArgumentError", "NotFoundError", "ConfigError", "ScriptError",
+           "UnsupportedError", "ModelError", "FileError", "CancelledError", "BufferSizeError",
+           "OutOfMemoryError", "RunFailedError"]
+
+
+def version():
+    """The library's version, e.g. "0.1.0"."""
+    return _lib.lbc_version_string().decode()
+
+
+def build_info():
+    """The library's build provenance: version, git describe, build type, compiler."""
+    return _lib.lbc_build_info().decode()
+
+
+def abi_version():
+    return _lib.lbc_abi_version()
+
+
+def derive_seed(seed, index):
+    """Seed of sub-stream index of seed; the experiment runner seeds run i with
+    derive_seed(seed, i), and its world with derive_seed(run seed, 1)."""
+    return _lib.lbc_derive_seed(int(seed) & 0xFFFFFFFFFFFFFFFF, int(index) & 0xFFFFFFFFFFFFFFFF)
