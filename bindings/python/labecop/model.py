@@ -41,6 +41,7 @@ def doubles(values, length, what):
 
 class Model:
     """Make one with Model.scenario, Model.lua or Model.from_python."""
+    _handle = None  # set once the C object exists; close() and __del__ need it
 
     def __init__(self, handle, keepalive=None):
         self._handle = handle

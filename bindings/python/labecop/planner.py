@@ -42,6 +42,7 @@ class Belief:
 class Planner:
     """Planner(model, "labecop", seed=1, c=20.0): the solver's parameters as keywords (nested
     ones as dicts: discretisation={"kind": "grid", "width": 1.0})."""
+    _handle = None  # set once the C object exists; close() and __del__ need it
 
     def __init__(self, model, solver, seed=1, **params):
         out = ctypes.c_void_p()

@@ -21,6 +21,7 @@ class Rng:
     __slots__ = ("_ptr", "_owned", "_out", "_out_u64")
 
     def __init__(self, seed=1):
+        self._ptr = None
         ptr = ctypes.c_void_p()
         check(L.lib.lbc_rng_create(ctypes.byref(ptr), int(seed) & 0xFFFFFFFFFFFFFFFF))
         self._ptr, self._owned = ptr.value, True
