@@ -12,8 +12,8 @@ from .errors import CancelledError, RunFailedError, check, last_error, read_text
 
 class ExperimentResult(list):
     """The per-run records (dicts, the result file's "run" lines, resumed runs included) as a
-    list, with .summary (the `--format json` object), .meta (the file's meta record; None for
-    a CSV output) and .stats (new_runs, resumed_runs, failed_runs, cancelled, threads)."""
+    list, with .summary (the `--format json` object), .meta (the file's meta record) and
+    .stats (new_runs, resumed_runs, failed_runs, cancelled, threads)."""
 
     def __init__(self, runs, summary, meta, stats):
         super().__init__(runs)
@@ -28,8 +28,12 @@ def _read_records(path):
             records = [json.loads(line) for line in f if line.strip()]
         meta = next((r for r in records if r.get("type") == "meta"), None)
         return [r for r in records if r.get("type") == "run"], meta
-    with open(path, encoding="utf-8", newline="") as f:  # CSV: the values stay text
-        return list(csv.DictReader(f)), None
+    # CSV: "# meta {json}" and "# summary {json}" comment lines; the run values stay text.
+    with open(path, encoding="utf-8", newline="") as f:
+        lines = f.read().splitlines()
+    meta = next((json.loads(line[len("# meta "):]) for line in lines
+                 if line.startswith("# meta ")), None)
+    return list(csv.DictReader(line for line in lines if not line.startswith("#"))), meta
 
 
 def _open(path_or_text):

@@ -13,12 +13,15 @@ _normal = L.declare("lbc_rng_normal", ctypes.c_int, [ctypes.c_void_p, L.c_double
 _uint64 = L.declare("lbc_rng_uint64", ctypes.c_int,
                     [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint64)]) \
     if L.has("lbc_rng_uint64") else None
+_integer = L.declare("lbc_rng_integer", ctypes.c_int,
+                     [ctypes.c_void_p, ctypes.c_int64, ctypes.c_int64,
+                      ctypes.POINTER(ctypes.c_int64)]) if L.has("lbc_rng_integer") else None
 
 
 class Rng:
     """Rng(seed) owns a generator; inside a model callback the rng argument is an Rng that
     borrows the library's generator and is valid only during that call."""
-    __slots__ = ("_ptr", "_owned", "_out", "_out_u64")
+    __slots__ = ("_ptr", "_owned", "_out", "_out_u64", "_out_i64")
 
     def __init__(self, seed=1):
         self._ptr = None
@@ -27,6 +30,7 @@ class Rng:
         self._ptr, self._owned = ptr.value, True
         self._out = ctypes.c_double()
         self._out_u64 = ctypes.c_uint64()
+        self._out_i64 = ctypes.c_int64()
 
     @classmethod
     def _borrow(cls, ptr):
@@ -34,6 +38,7 @@ class Rng:
         rng._ptr, rng._owned = ptr, False
         rng._out = ctypes.c_double()
         rng._out_u64 = ctypes.c_uint64()
+        rng._out_i64 = ctypes.c_int64()
         return rng
 
     def _handle(self):
@@ -88,7 +93,10 @@ class Rng:
 
     def integer(self, low, high):
         """A uniform integer in [low, high], both included (the native Rng::integer)."""
-        return low + self.below(high - low + 1)
+        if _integer is None or not -2**63 <= low <= high < 2**63:
+            return low + self.below(high - low + 1)
+        check(_integer(self._handle(), low, high, ctypes.byref(self._out_i64)))
+        return self._out_i64.value
 
     def integers(self, low, high=None):
         """A uniform integer in [low, high), or [0, low) without high (numpy's convention)."""
