@@ -91,6 +91,18 @@ class ExperimentTest(unittest.TestCase):
             labecop.run_experiment(TINY, progress=lambda p: 1 / 0)
         self.assertIn("ZeroDivisionError", str(raised.exception))
 
+    def test_log_handler(self):
+        messages = []
+        labecop.set_log_handler(lambda level, text: messages.append((level, text)), max_level=2)
+        try:
+            labecop.run_experiment(TINY)
+        finally:
+            labecop.set_log_handler(None)
+        self.assertIn((2, "experiment : 1 point(s), 2 solver(s)"), messages)
+        messages.clear()
+        labecop.run_experiment(TINY)
+        self.assertEqual(messages, [])
+
     def test_errors(self):
         with self.assertRaises(labecop.ConfigError) as caught:
             labecop.run_experiment(TINY.replace("episodes = 40", "episodes = \"many\""))

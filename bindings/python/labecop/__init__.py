@@ -4,13 +4,15 @@ from ._library import lib as _lib
 from .errors import (BufferSizeError, CancelledError, ConfigError, FileError, InternalError,
                      InvalidArgumentError, LabecopError, ModelError, NotFoundError,
                      OutOfMemoryError, RunFailedError, ScriptError, UnsupportedError)
+from .log import log_to_python, set_log_handler
 from .experiment import ExperimentResult, check_experiment, run_experiment
 from .model import Model, ModelInfo, StepResult
 from .planner import Belief, Planner, PlanStats
 from .rng import Rng
 from .registry import registry
 
-__all__ = ["version", "build_info", "abi_version", "derive_seed", "registry", "Model",
+__all__ = ["version", "build_info", "abi_version", "derive_seed", "registry",
+           "set_log_handler", "log_to_python", "Model",
            "ModelInfo", "StepResult", "Planner", "PlanStats", "Belief", "Rng", "run_experiment",
            "check_experiment", "ExperimentResult", "LabecopError", "InternalError",
            "InvalidArgumentError", "NotFoundError", "ConfigError", "ScriptError",
