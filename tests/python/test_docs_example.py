@@ -27,7 +27,7 @@ class DocsExampleTest(unittest.TestCase):
         lines = p.stdout.splitlines()
         self.assertRegex(lines[0], r"^step 0: (listen|open-left|open-right)")
         self.assertRegex(lines[-2], r"^tiger (left|right), discounted return -?\d+\.\d\d$")
-        self.assertRegex(lines[-1], r"^20 runs: mean -?\d+\.\d\d ± \d+\.\d\d$")
+        self.assertRegex(lines[-1], r"^10 runs: mean -?\d+\.\d\d ± \d+\.\d\d$")
         # Listening first is the only sensible start: opening blind loses 45 on average.
         self.assertTrue(lines[0].startswith("step 0: listen"), lines[0])
 

@@ -45,6 +45,15 @@ class FailingStep(LightDark1D):
         return super().step(state, action, rng)
 
 
+class UnluckyStep(LightDark1D):
+    """Raises on one draw in a thousand of the library's generator: reproducible per run."""
+
+    def step(self, state, action, rng):
+        if rng.uniform() < 1e-3:
+            raise ZeroDivisionError("an unlucky draw")
+        return super().step(state, action, rng)
+
+
 class WrongLength(LightDark1D):
     def step(self, state, action, rng):
         next_state, obs, reward, terminal = super().step(state, action, rng)
@@ -188,17 +197,24 @@ class HostExperimentTest(unittest.TestCase):
         self.assertEqual(self.runs_of(one), self.runs_of(native))
 
     def test_a_failing_run_fails_alone(self):
-        model = labecop.Model.from_python(FailingStep(init_min=20, init_max=30))
-        with self.assertRaises(labecop.RunFailedError) as caught:
-            labecop.run_experiment(HOST_EXPERIMENT, models={"ld": model}, threads=2)
-        result = caught.exception.result
-        failed = [r for r in result if r["error"]]
-        self.assertEqual(len(result), 8)
-        self.assertGreater(len(failed), 0)
-        self.assertLess(len(failed), 8)
-        self.assertIn("ZeroDivisionError: position", failed[0]["error"])
-        self.assertIn("Traceback", failed[0]["error"])
-
+        failed_by_threads = []
+        for threads in (1, 2):
+            model = labecop.Model.from_python(UnluckyStep())
+            with self.assertRaises(labecop.RunFailedError) as caught:
+                labecop.run_experiment(HOST_EXPERIMENT, models={"ld": model}, threads=threads)
+            self.assertIn("4 of 8 run(s) failed", caught.exception.message)
+            result = caught.exception.result
+            self.assertEqual(len(result), 8)
+            failed = sorted((r["solver"], r["run"]) for r in result if r["error"])
+            failed_by_threads.append(failed)
+            error = next(r["error"] for r in result if r["error"])
+            self.assertIn("host model 'light_dark_1d_py': callback step returned 1", error)
+            self.assertIn("Traceback (most recent call last)", error)
+            self.assertIn("ZeroDivisionError: an unlucky draw", error)
+            self.assertTrue(all(r["steps"] > 0 for r in result if not r["error"]))
+        self.assertEqual(failed_by_threads[0], failed_by_threads[1])
+        self.assertEqual(failed_by_threads[0], [("labecop", 2), ("labecop", 3), ("pomcpow", 2),
+                                                ("pomcpow", 3)])
 
 if __name__ == "__main__":
     unittest.main()
