@@ -2,7 +2,8 @@
 """LABECOP episodes/s on LightDark1D: the native scenario against the Python model of
 tests/python/light_dark_1d.py, without and with predict_gaussian_observation (docs/python.md,
 Speed). Each case plans PLANS times from a fresh belief of 1000 particles with a fixed
-episode budget and reports episodes / wall-clock seconds of planning.
+episode budget and reports episodes per CPU second of planning (process time: planning is
+single-threaded, and CPU time is steadier than wall-clock time on a shared machine).
 
   LABECOP_LIBRARY=build/capi/liblabecop.so.1 python3 bindings/python/benchmarks/bench_light_dark.py
 """
@@ -24,9 +25,9 @@ def episodes_per_second(model, episodes, plans, seed=1):
     total_time, total_episodes = 0.0, 0
     for _ in range(plans):
         planner.reset(1000)
-        start = time.perf_counter()
+        start = time.process_time()
         planner.plan(episodes=episodes)
-        total_time += time.perf_counter() - start
+        total_time += time.process_time() - start
         total_episodes += planner.stats().episodes
     return total_episodes / total_time
 
