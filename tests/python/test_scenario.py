@@ -2,6 +2,7 @@
 import math
 import os
 import subprocess
+import sys
 import unittest
 
 import labecop
@@ -46,6 +47,15 @@ class ScenarioTest(unittest.TestCase):
         c = [line.split(", ")[0] + ")" if line.startswith("step") else line for line in c]
         self.assertEqual(python_plan_light_dark(), c)
         self.assertEqual(c[-1], "discounted return 27.666")
+
+    def test_missing_library_is_a_clear_import_error(self):
+        env = dict(os.environ, LABECOP_LIBRARY="/nonexistent/liblabecop.so.1")
+        p = subprocess.run([sys.executable, "-c", "import labecop"], capture_output=True,
+                           text=True, env=env, timeout=60)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("ImportError: labecop: cannot load the C library liblabecop.so.1; tried",
+                      p.stderr)
+        self.assertIn("LABECOP_LIBRARY: /nonexistent/liblabecop.so.1 (no such file)", p.stderr)
 
     def test_model_calls(self):
         model = labecop.Model.scenario("light_dark_1d", light=8.0, max_steps=30)
