@@ -11,6 +11,8 @@ endif()
 
 option(LABECOP_BUILD_TESTS "Build the GoogleTest suite and benchmarks" ON)
 option(LABECOP_WITH_LUA "Build Lua 5.4 script models" ON)
+# LABECOP_SANITIZE and LABECOP_FUZZ (docs/testing.md).
+include(cmake/sanitizers.cmake)
 
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_VISIBILITY_PRESET hidden)
@@ -36,6 +38,8 @@ add_library(labecop_warnings INTERFACE)
 target_compile_options(labecop_warnings INTERFACE
   $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   $<$<COMPILE_LANGUAGE:C>:-Wall -Wextra -Wpedantic>)
+# Every own target takes the warnings, so it takes the sanitizers with them.
+target_link_libraries(labecop_warnings INTERFACE labecop_sanitizers)
 
 add_subdirectory(core)
 add_subdirectory(scenarios)
@@ -43,6 +47,7 @@ if(LABECOP_WITH_LUA)
   add_subdirectory(lua)
 endif()
 add_subdirectory(capi)
+labecop_sanitize_consumers_of(labecop)
 add_subdirectory(bindings)
 
 if(LABECOP_BUILD_TESTS)

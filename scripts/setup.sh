@@ -4,7 +4,10 @@ set -euo pipefail
 packages=(build-essential cmake ninja-build pkg-config git
           libeigen3-dev libode-dev libfcl-dev libtomlplusplus-dev liblua5.4-dev
           nlohmann-json3-dev libcli11-dev libfmt-dev
-          googletest libgtest-dev libbenchmark-dev python3)
+          googletest libgtest-dev libbenchmark-dev python3
+          # the sanitizer stage (scripts/sanitize.sh): clang with libFuzzer and the sanitizer
+          # run-times (libclang-rt-14-dev), llvm-symbolizer for readable stacks (llvm-14)
+          clang libclang-rt-14-dev llvm-14)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -4,7 +4,7 @@ include(GoogleTest)
 # The folders mirror the source tree; tests/README.md describes them and the labels.
 #
 # Every test carries exactly one kind label, so the three kinds add up to the whole suite,
-# and the label of its folder (core, solvers, scenarios, lua, capi, cli):
+# and the label of its folder (core, solvers, scenarios, lua, capi, cli, fuzz):
 #   unit         exact or deterministic checks, quick;
 #   statistical  verdicts on means, rates or decisions over many seeded runs, episodes or
 #                plans (a change of the random draws can move them), up to about a minute each;
@@ -99,5 +99,6 @@ if(LABECOP_WITH_LUA)
 endif()
 add_subdirectory(capi)
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 add_subdirectory(bench)
 add_subdirectory(tools)
