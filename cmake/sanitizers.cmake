@@ -55,6 +55,11 @@ endif()
 # The shared C ABI library takes labecop_warnings privately, yet whoever links it (the C tests,
 # the examples, the CLI) needs the sanitizer runtime too: clang puts it in executables only,
 # and GCC's must come first in the executable's library list.
+# clang leaves that run-time (and libFuzzer's coverage hooks) to the executable, so a shared
+# library's references to it are undefined by design: lift its --no-undefined for those builds.
 function(labecop_sanitize_consumers_of target)
   target_link_libraries(${target} INTERFACE $<BUILD_INTERFACE:labecop_sanitizers>)
+  if(NOT labecop_sanitize_list STREQUAL "" AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    target_link_options(${target} PRIVATE "LINKER:-z,undefs")
+  endif()
 endfunction()
