@@ -24,7 +24,10 @@ if(LABECOP_FUZZ)
   endif()
 endif()
 
+# tests/CMakeLists.txt leaves out what an instrumented build would only spend time on.
+set(LABECOP_INSTRUMENTED OFF)
 if(NOT labecop_sanitize_list STREQUAL "")
+  set(LABECOP_INSTRUMENTED ON)
   string(REPLACE "," ";" labecop_sanitize_names "${labecop_sanitize_list}")
   if("thread" IN_LIST labecop_sanitize_names AND
      ("address" IN_LIST labecop_sanitize_names OR "leak" IN_LIST labecop_sanitize_names))

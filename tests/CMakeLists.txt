@@ -29,6 +29,11 @@ function(labecop_add_gtests folder_label)
   endif()
 
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  # A sanitizer or fuzz build runs `ctest -LE slow` at most: the slow files would only cost
+  # build time there.
+  if(LABECOP_INSTRUMENTED)
+    list(FILTER sources EXCLUDE REGEX "_slow_test\\.cpp$")
+  endif()
   set(test_names "")
   foreach(source ${sources})
     get_filename_component(test_name ${source} NAME_WE)
@@ -100,5 +105,8 @@ endif()
 add_subdirectory(capi)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
-add_subdirectory(bench)
-add_subdirectory(tools)
+# Benchmarks and study tools are not tests; sanitizer and fuzz builds skip them.
+if(NOT LABECOP_INSTRUMENTED)
+  add_subdirectory(bench)
+  add_subdirectory(tools)
+endif()

@@ -75,7 +75,7 @@ SEEDS = {
         call("belief", 1, 1, 0, 0), call("free_planner", 1), call("stats", 1, 1, 5, 0),
     ],
     "script_pomcpow": [
-        model(0, "script", 2), planner(0, 0, "pomcpow", 3), call("reset", 0, 4), plan(0, episodes=4),
+        model(0, "script", 2), planner(0, 0, "pomcpow", 1), call("reset", 0, 4), plan(0, episodes=4),
         update(0, 0, [num(3)]), call("rng", 0, u64(9)),
         call("model_calls", 0, RIGHT_LENGTH, RIGHT_LENGTH, num(0), num(0), 0, 0),
         call("model_calls", 0, 0, 1, num(0), num(0), 200, 2),

@@ -22,6 +22,9 @@ std::string scratch_path(bool jsonl) {
          std::to_string(getpid()) + (jsonl ? ".jsonl" : ".csv");
 }
 
+// Where the target puts what it read, so that the compiler keeps the reading.
+volatile std::size_t observed = 0;
+
 bool write_file(const std::string& path, const std::uint8_t* data, std::size_t size) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
@@ -43,8 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& run : contents.runs)
       total += run.point_label.size() + run.solver_label.size() + run.result.action_counts.size() +
                static_cast<std::size_t>(run.run) + static_cast<std::size_t>(run.seed);
-    static volatile std::size_t sink;
-    sink = total;
+    observed = total;
   } catch (const labecop::Error&) {
     // A refused file is the expected outcome for most inputs.
   }

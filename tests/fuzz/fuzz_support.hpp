@@ -16,7 +16,12 @@ namespace labecop_fuzz {
 
 // Stops the fuzzer on what the C ABI promises never to do: report LBC_EINTERNAL ("an
 // unexpected internal failure (a bug)"), or fail without a message.
+// With LABECOP_FUZZ_VERBOSE set, prints every call and its status (to see what a seed does).
 inline int check_status(int status, const char* call) {
+  static const bool verbose = std::getenv("LABECOP_FUZZ_VERBOSE") != nullptr;
+  if (verbose)
+    std::fprintf(stderr, "%s: %s%s%s\n", call, lbc_status_name(status), status ? " " : "",
+                 status ? lbc_last_error()->message : "");
   if (status == LBC_OK) return status;
   const lbc_error* error = lbc_last_error();
   if (status == LBC_EINTERNAL || error == nullptr || error->message == nullptr ||
