@@ -50,19 +50,45 @@ class CallSequence {
  private:
   void call(std::size_t which) {
     switch (which) {
-      case 0: create_model(); break;
-      case 1: free_model(); break;
-      case 2: create_planner(); break;
-      case 3: free_planner(); break;
-      case 4: reset(); break;
-      case 5: set_belief(); break;
-      case 6: plan(); break;
-      case 7: update(); break;
-      case 8: stats(); break;
-      case 9: belief(); break;
-      case 10: model_calls(); break;
-      case 11: rng_calls(); break;
-      default: names(); break;
+      case 0:
+        create_model();
+        break;
+      case 1:
+        free_model();
+        break;
+      case 2:
+        create_planner();
+        break;
+      case 3:
+        free_planner();
+        break;
+      case 4:
+        reset();
+        break;
+      case 5:
+        set_belief();
+        break;
+      case 6:
+        plan();
+        break;
+      case 7:
+        update();
+        break;
+      case 8:
+        stats();
+        break;
+      case 9:
+        belief();
+        break;
+      case 10:
+        model_calls();
+        break;
+      case 11:
+        rng_calls();
+        break;
+      default:
+        names();
+        break;
     }
   }
 
@@ -73,9 +99,12 @@ class CallSequence {
   std::size_t length(int right) {
     const auto n = static_cast<std::size_t>(right);
     switch (in_.pick(8)) {
-      case 0: return n + 1;
-      case 1: return n > 0 ? n - 1 : 0;
-      default: return n;
+      case 0:
+        return n + 1;
+      case 1:
+        return n > 0 ? n - 1 : 0;
+      default:
+        return n;
     }
   }
 
@@ -87,13 +116,14 @@ class CallSequence {
 
   int action(const lbc_model_info& info) {
     const std::uint8_t b = in_.byte();
-    if (b >= 0xf8) return static_cast<int>(b) - 0x100;  // negative
+    if (b >= 0xf8) return static_cast<int>(b) - 0x100;             // negative
     return info.num_actions > 0 ? b % (info.num_actions + 1) : b;  // one past the end at times
   }
 
   void create_model() {
     static constexpr std::array<const char*, 8> scenarios = {
-        "light_dark_1d", "tiger", "tag", "rock_sample", "passage", "factory_4dof", "no_such", nullptr};
+        "light_dark_1d", "tiger",        "tag",     "rock_sample",
+        "passage",       "factory_4dof", "no_such", nullptr};
     static constexpr std::array<const char*, 6> params = {
         nullptr, "", "max_steps = 5", "discount = 2.0", "light = [", "unknown = 1"};
     ModelSlot& slot = model_slot();
@@ -101,10 +131,10 @@ class CallSequence {
     slot = ModelSlot{};
     const std::size_t which = in_.pick(scenarios.size() + 1);
     const char* toml = params[in_.pick(params.size())];
-    const int status =
-        which == scenarios.size()
-            ? lbc_model_create_script(&slot.model, LABECOP_FUZZ_SCRIPT_DIR "/light_dark_1d.lua", toml)
-            : lbc_model_create(&slot.model, scenarios[which], toml);
+    const int status = which == scenarios.size()
+                           ? lbc_model_create_script(
+                                 &slot.model, LABECOP_FUZZ_SCRIPT_DIR "/light_dark_1d.lua", toml)
+                           : lbc_model_create(&slot.model, scenarios[which], toml);
     if (check_status(status, "lbc_model_create") != LBC_OK) return;
     lbc_model_info_init(&slot.info, sizeof slot.info);
     check_status(lbc_model_get_info(slot.model, &slot.info), "lbc_model_get_info");
@@ -152,9 +182,9 @@ class CallSequence {
     const std::vector<double> states = numbers(n * static_cast<std::size_t>(slot.info.state_dim));
     const bool weighted = in_.pick(2) == 0;
     const std::vector<double> weights = numbers(weighted ? n : 0);
-    check_status(lbc_planner_set_belief(slot.planner, states.data(), n,
-                                        weighted ? weights.data() : nullptr),
-                 "lbc_planner_set_belief");
+    check_status(
+        lbc_planner_set_belief(slot.planner, states.data(), n, weighted ? weights.data() : nullptr),
+        "lbc_planner_set_belief");
   }
 
   void plan() {
@@ -163,10 +193,18 @@ class CallSequence {
     if (in_.pick(8) != 0) lbc_budget_init(&budget, sizeof budget);  // else struct_size 0
     budget.episodes = 1 + static_cast<std::int64_t>(in_.pick(16));
     switch (in_.pick(4)) {
-      case 0: budget.time_s = in_.any_double(); break;  // the episode cap still ends it
-      case 1: budget.episodes = 0; budget.time_s = 0.001; break;
-      case 2: budget.episodes = 0; break;  // no limit: refused
-      default: break;
+      case 0:
+        budget.time_s = in_.any_double();
+        break;  // the episode cap still ends it
+      case 1:
+        budget.episodes = 0;
+        budget.time_s = 0.001;
+        break;
+      case 2:
+        budget.episodes = 0;
+        break;  // no limit: refused
+      default:
+        break;
     }
     budget.steps_left = static_cast<int>(in_.pick(8));
     int action = -1;
@@ -227,8 +265,8 @@ class CallSequence {
                      "lbc_model_step");
         break;
       case 2:
-        check_status(lbc_model_obs_log_density(slot.model, state.data(), state_len, a,
-                                               obs.data(), obs_len, &log_density),
+        check_status(lbc_model_obs_log_density(slot.model, state.data(), state_len, a, obs.data(),
+                                               obs_len, &log_density),
                      "lbc_model_obs_log_density");
         break;
       default:
@@ -245,8 +283,12 @@ class CallSequence {
         rng_ = nullptr;
         check_status(lbc_rng_create(&rng_, in_.u64()), "lbc_rng_create");
         break;
-      case 1: check_status(lbc_rng_reseed(rng_, in_.u64()), "lbc_rng_reseed"); break;
-      case 2: check_status(lbc_rng_uniform(rng_, &u), "lbc_rng_uniform"); break;
+      case 1:
+        check_status(lbc_rng_reseed(rng_, in_.u64()), "lbc_rng_reseed");
+        break;
+      case 2:
+        check_status(lbc_rng_uniform(rng_, &u), "lbc_rng_uniform");
+        break;
       default:
         lbc_rng_free(rng_);
         rng_ = nullptr;

@@ -4,9 +4,9 @@
 // the effective configuration. Lines starting with "#set " (TOML comments)
 // are also given to lbc_experiment_set, so --set overrides are fuzzed with the
 // file they apply to. Whatever the text, every call returns a status.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -28,7 +28,8 @@ std::vector<std::string> override_lines(const std::string& text) {
   std::size_t start = 0;
   while (start < text.size()) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
-    if (text.compare(start, 5, "#set ") == 0) out.push_back(text.substr(start + 5, end - start - 5));
+    if (text.compare(start, 5, "#set ") == 0)
+      out.push_back(text.substr(start + 5, end - start - 5));
     start = end + 1;
   }
   return out;

@@ -78,8 +78,7 @@ void plan_a_little(Handles& h, const lbc_model_info& info) {
   if (check_status(lbc_planner_plan(h.planner, &budget, &action), "lbc_planner_plan") != LBC_OK)
     return;
   std::vector<double> obs(static_cast<std::size_t>(info.obs_dim), 0.0);
-  check_status(lbc_planner_update(h.planner, action, obs.data(), obs.size()),
-               "lbc_planner_update");
+  check_status(lbc_planner_update(h.planner, action, obs.data(), obs.size()), "lbc_planner_update");
 }
 
 }  // namespace

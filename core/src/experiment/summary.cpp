@@ -19,17 +19,18 @@ using experiment_detail::sweep_json_of;
 std::string params_json(const Params& p) {
   Json j = Json::object();
   for (const auto& [k, v] : p.values()) {
+    // An init-capture: clang before 16 cannot capture a structured binding.
     std::visit(
-        [&j, &k](const auto& x) {
+        [&j, &key = k](const auto& x) {
           using T = std::decay_t<decltype(x)>;
           if constexpr (std::is_same_v<T, std::vector<double>>) {
             Json a = Json::array();
             for (double d : x) a.emplace_back(json_number(d));
-            j[k] = std::move(a);
+            j[key] = std::move(a);
           } else if constexpr (std::is_same_v<T, double>) {
-            j[k] = json_number(x);
+            j[key] = json_number(x);
           } else {
-            j[k] = x;
+            j[key] = x;
           }
         },
         v);
