@@ -18,15 +18,23 @@ jobs=$(nproc)
 # (script models and scenarios stepped on two threads at once).
 threaded_tests='ExperimentTest\.|Thread|Factory4DofModel\.IdenticalInputs|^c_abi$|^c_lua_abi$|^cli_run_|^cli_lua_run_'
 
-# configure_and_build <dir> <sanitizers> [cmake arguments...]
+# The executables those tests need; the TSan build makes only these.
+threaded_targets=(experiment_test lua_model_test factory_4dof_test labecop_c_abi_test
+                  labecop_lua_abi_test labecop-cli)
+
+# configure_and_build <dir> <sanitizers> [targets...]
 configure_and_build() {
   local dir=$1 sanitize=$2
   shift 2
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-        -DLABECOP_SANITIZE="$sanitize" "${labecop_launcher[@]}" "$@"
-  cmake --build "$dir" -j"$jobs"
+        -DLABECOP_SANITIZE="$sanitize" "${labecop_launcher[@]}" >/dev/null
+  if [ $# -gt 0 ]; then
+    cmake --build "$dir" -j"$jobs" --target "$@"
+  else
+    cmake --build "$dir" -j"$jobs"
+  fi
 }
 
 for stage in "${stages[@]}"; do
@@ -34,10 +42,10 @@ for stage in "${stages[@]}"; do
   case $stage in
     asan)
       configure_and_build build-asan address,undefined
-      (cd build-asan && ctest --output-on-failure -j"$jobs" -LE slow) ;;
+      (cd build-asan && ctest --output-on-failure --no-tests=error -j"$jobs" -LE slow) ;;
     tsan)
-      configure_and_build build-tsan thread
-      (cd build-tsan && ctest --output-on-failure -j"$jobs" -R "$threaded_tests") ;;
+      configure_and_build build-tsan thread "${threaded_targets[@]}"
+      (cd build-tsan && ctest --output-on-failure --no-tests=error -j"$jobs" -R "$threaded_tests") ;;
     fuzz)
       bash scripts/fuzz.sh --ci ;;
     *)
