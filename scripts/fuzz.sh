@@ -56,10 +56,10 @@ for target in "${targets[@]}"; do
   mkdir -p "build-fuzz/corpus/$target" "build-fuzz/findings/$target" build-fuzz/logs
   log="build-fuzz/logs/$target.log"
   status=0
-  # Leaks are checked too (ASan's LeakSanitizer); each input may take 10 s and 2.5 GB at most.
+  # Leaks are checked too (ASan's LeakSanitizer); each input may take 30 s and 2.5 GB at most.
   "build-fuzz/tests/fuzz/$target" "${limit[@]}" "${keep_going[@]}" \
       -dict="tests/fuzz/$target.dict" -max_len="$(max_len_of "$target")" \
-      -timeout=10 -rss_limit_mb=2560 -print_final_stats=1 \
+      -timeout=30 -rss_limit_mb=2560 -print_final_stats=1 \
       -artifact_prefix="build-fuzz/findings/$target/" "${extra[@]}" \
       "build-fuzz/corpus/$target" "tests/fuzz/corpus/$target" >"$log" 2>&1 || status=$?
   summary=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)

@@ -10,8 +10,8 @@ import struct
 
 OPS = dict(create_model=0, free_model=1, create_planner=2, free_planner=3, reset=4,
            set_belief=5, plan=6, update=7, stats=8, belief=9, model_calls=10, rng=11, names=12)
-SCENARIOS = ["light_dark_1d", "tiger", "tag", "rock_sample", "passage", "factory_4dof",
-             "no_such", None, "script"]
+SCENARIOS = ["light_dark_1d", "tiger", "tag", "rock_sample", "passage", "no_such", None,
+             "script"]
 SOLVERS = ["labecop", "pomcpow", "pomcp", "abt", "despot", "nope", None]
 RIGHT_LENGTH = 2  # length(): 0 one more, 1 one less, anything else the model's own
 
@@ -86,8 +86,8 @@ SEEDS = {
         planner(1, 0, "nope"), planner(1, 0, None), call("rng", 2), call("rng", 1, u64(1)),
         call("model_calls", 0, 0, 0, 0, 0, 0), call("names", 1, 0, 3), call("belief", 0, 0, 1, 1),
     ],
-    "passage_abt_factory": [
-        model(0, "passage"), model(1, "factory_4dof"), planner(0, 0, "abt", 4), planner(1, 1, "labecop", 2),
+    "passage_abt_tag": [
+        model(0, "passage"), model(1, "tag"), planner(0, 0, "abt", 4), planner(1, 1, "labecop", 2),
         call("reset", 0, 8), call("reset", 1, 4), plan(0, episodes=4), plan(1, episodes=2, mode=1),
         update(0, 3, [num(1), num(2)]), call("stats", 1, 1, 2, 0),
     ],

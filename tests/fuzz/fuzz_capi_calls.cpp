@@ -121,9 +121,10 @@ class CallSequence {
   }
 
   void create_model() {
-    static constexpr std::array<const char*, 8> scenarios = {
-        "light_dark_1d", "tiger",        "tag",     "rock_sample",
-        "passage",       "factory_4dof", "no_such", nullptr};
+    // Not factory_4dof: building its ODE world takes about a second in this build, which
+    // would make it most of the fuzzing time; the experiment-file target covers its loading.
+    static constexpr std::array<const char*, 7> scenarios = {
+        "light_dark_1d", "tiger", "tag", "rock_sample", "passage", "no_such", nullptr};
     static constexpr std::array<const char*, 6> params = {
         nullptr, "", "max_steps = 5", "discount = 2.0", "light = [", "unknown = 1"};
     ModelSlot& slot = model_slot();
