@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Builds labecop with sanitizers and runs tests under them (docs/testing.md):
-#   asan  build-asan, address + undefined behaviour (GCC or $CXX): the fast tests, ctest -LE slow
-#   tsan  build-tsan, thread (GCC or $CXX): the tests that run work on several threads
+#   asan  build-asan, address + undefined behaviour: the fast tests, ctest -LE slow
+#   tsan  build-tsan, thread: the tests that run work on several threads
 #   fuzz  build-fuzz, clang + libFuzzer: each fuzz target briefly (scripts/fuzz.sh --ci)
 # Usage: scripts/sanitize.sh [asan] [tsan] [fuzz]     (no argument: all three)
 # A finding fails the stage: ASan, UBSan (-fno-sanitize-recover) and TSan all stop the test.
+# The compiler is clang where installed (it builds ASan + UBSan code in less than half GCC's
+# time); CC=gcc CXX=g++ scripts/sanitize.sh uses GCC, which works as well.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/sanitizer_env.sh
@@ -12,6 +14,12 @@ source scripts/sanitizer_env.sh
 stages=("$@")
 [ ${#stages[@]} -gt 0 ] || stages=(asan tsan fuzz)
 jobs=$(nproc)
+if command -v clang++ >/dev/null; then
+  : "${CC:=clang}" "${CXX:=clang++}"
+fi
+compilers=()
+[ -z "${CC:-}" ] || compilers+=(-DCMAKE_C_COMPILER="$CC")
+[ -z "${CXX:-}" ] || compilers+=(-DCMAKE_CXX_COMPILER="$CXX")
 
 # The tests that run work on several threads: the experiment runner (ExperimentTest, the C ABI
 # experiments, the CLI runs, all with threads = 2 or all cores), and the cases named *Thread*
@@ -29,7 +37,7 @@ configure_and_build() {
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-        -DLABECOP_SANITIZE="$sanitize" "${labecop_launcher[@]}" >/dev/null
+        -DLABECOP_SANITIZE="$sanitize" "${compilers[@]}" "${labecop_launcher[@]}" >/dev/null
   if [ $# -gt 0 ]; then
     cmake --build "$dir" -j"$jobs" --target "$@"
   else
