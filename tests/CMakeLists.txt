@@ -4,7 +4,7 @@ include(GoogleTest)
 # The folders mirror the source tree; tests/README.md describes them and the labels.
 #
 # Every test carries exactly one kind label, so the three kinds add up to the whole suite,
-# and the label of its folder (core, solvers, scenarios, lua, capi, cli):
+# and the label of its folder (core, solvers, scenarios, lua, capi, cli, fuzz):
 #   unit         exact or deterministic checks, quick;
 #   statistical  verdicts on means, rates or decisions over many seeded runs, episodes or
 #                plans (a change of the random draws can move them), up to about a minute each;
@@ -29,6 +29,11 @@ function(labecop_add_gtests folder_label)
   endif()
 
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  # A sanitizer or fuzz build runs `ctest -LE slow` at most: the slow files would only cost
+  # build time there.
+  if(LABECOP_INSTRUMENTED)
+    list(FILTER sources EXCLUDE REGEX "_slow_test\\.cpp$")
+  endif()
   set(test_names "")
   foreach(source ${sources})
     get_filename_component(test_name ${source} NAME_WE)
@@ -99,8 +104,14 @@ if(LABECOP_WITH_LUA)
 endif()
 add_subdirectory(capi)
 add_subdirectory(cli)
-add_subdirectory(install)
 add_subdirectory(hostile)
-add_subdirectory(python)
-add_subdirectory(bench)
-add_subdirectory(tools)
+add_subdirectory(fuzz)
+# Not in sanitizer and fuzz builds: benchmarks and study tools are not tests,
+# and an instrumented liblabecop.so needs the sanitizer runtime loaded first,
+# which outside consumers and python3 do not have.
+if(NOT LABECOP_INSTRUMENTED)
+  add_subdirectory(install)
+  add_subdirectory(python)
+  add_subdirectory(bench)
+  add_subdirectory(tools)
+endif()
