@@ -205,6 +205,36 @@ TEST_F(ResumeTest, AMalformedFinishedLineIsAnError) {
   }
 }
 
+// A run record whose integer field is missing, fractional or beyond its type
+// is malformed: the reader used to cast NaN to an integer (undefined; the
+// fuzz_result_file target found it, tests/fuzz/findings/fuzz_result_file).
+TEST_F(ResumeTest, ARunRecordWithANonIntegerCountIsMalformed) {
+  const std::string out = out_path("bad_integer", "jsonl");
+  run_experiment(registry_, plan({set_out(out), "experiment.runs=1"}), {});
+  const std::vector<std::string> lines = lines_of(out);
+  const std::string& run_line = lines.at(1);
+  const std::size_t steps = run_line.find("\"steps\":");
+  ASSERT_NE(steps, std::string::npos);
+  const std::size_t value_end = run_line.find_first_of(",}", steps);
+  for (const std::string value : {"null", "2.5", "1e300", "\"x\""}) {
+    std::vector<std::string> changed = {lines.at(0),
+                                        run_line.substr(0, steps) + "\"steps\":" + value +
+                                            run_line.substr(value_end)};
+    write_file(out, changed);
+    try {
+      read_result_file(out);
+      ADD_FAILURE() << value << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.line(), 2) << value;
+      EXPECT_EQ(std::string(e.what()),
+                "the result file '" + out +
+                    "' has a malformed run record (its 'steps' is not an integer); repair or "
+                    "delete that line, or use a new --out file")
+          << value;
+    }
+  }
+}
+
 // A trace file appended to by a resumed session loses a torn last line first,
 // so every line of it stays a whole record.
 TEST_F(ResumeTest, ATornTraceLineIsDroppedBeforeAppending) {

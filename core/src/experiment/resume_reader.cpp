@@ -2,6 +2,7 @@
 // fingerprints of the configurations that wrote them. A last line cut short by
 // a kill is skipped; a malformed line anywhere else is an error.
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -21,6 +22,20 @@ using experiment_detail::seed_from_text;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A run record whose integer field is missing or is not an integer of its
+// type's range: casting such a value would be undefined behaviour, so the
+// record is malformed (found by the fuzz_result_file target).
+struct BadIntegerField {
+  const char* field;
+};
+
+template <class Int>
+Int integer_field(double v, const char* field) {
+  const double lowest = static_cast<double>(std::numeric_limits<Int>::min());
+  if (!(v == std::floor(v)) || v < lowest || v >= -lowest) throw BadIntegerField{field};
+  return static_cast<Int>(v);
+}
+
 RunRecord record_from_json(const nlohmann::json& v) {
   auto num = [&v](const char* k) {
     const auto it = v.find(k);
@@ -34,7 +49,7 @@ RunRecord record_from_json(const nlohmann::json& v) {
   r.point_label = str("point");
   r.solver_label = str("solver");
   r.solver_name = str("solver_name");
-  r.run = static_cast<std::int64_t>(num("run"));
+  r.run = integer_field<std::int64_t>(num("run"), "run");
   r.seed = seed_from_text(str("seed"));
   RunResult& x = r.result;
   auto real = [&v](const char* k) {
@@ -43,20 +58,21 @@ RunRecord record_from_json(const nlohmann::json& v) {
   };
   x.discounted_return = real("discounted_return");
   x.undiscounted_return = real("undiscounted_return");
-  x.steps = static_cast<int>(num("steps"));
+  x.steps = integer_field<int>(num("steps"), "steps");
   x.mean_plan_time_s = real("mean_plan_time_s");
   x.mean_episodes = real("mean_episodes_per_step");
   x.median_episodes = real("median_episodes_per_step");
   x.first_episodes = real("first_episodes");
   x.terminal_reason = str("terminal_reason");
-  x.depletions = static_cast<int>(num("depletions"));
-  x.ignored_observations = static_cast<int>(num("ignored_observations"));
-  x.fallback_actions = static_cast<int>(num("fallback_actions"));
+  x.depletions = integer_field<int>(num("depletions"), "depletions");
+  x.ignored_observations = integer_field<int>(num("ignored_observations"), "ignored_observations");
+  x.fallback_actions = integer_field<int>(num("fallback_actions"), "fallback_actions");
   x.error = str("error");
   x.final_reward = real("final_reward");
   if (const auto counts = v.find("action_counts"); counts != v.end() && counts->is_array())
     for (const auto& c : *counts)
-      x.action_counts.push_back(c.is_number() ? static_cast<int>(c.get<double>()) : 0);
+      x.action_counts.push_back(c.is_number() ? integer_field<int>(c.get<double>(), "action_counts")
+                                              : 0);
   r.resumed = true;
   return r;
 }
@@ -96,20 +112,21 @@ RunRecord record_from_csv(std::map<std::string, std::string>& row) {
   r.point_label = row["point"];
   r.solver_label = row["solver"];
   r.solver_name = row["solver_name"];
-  r.run = static_cast<std::int64_t>(to_double(row["run"]));
+  r.run = integer_field<std::int64_t>(to_double(row["run"]), "run");
   r.seed = seed_from_text(row["seed"]);
   RunResult& x = r.result;
   x.discounted_return = to_double(row["discounted_return"]);
   x.undiscounted_return = to_double(row["undiscounted_return"]);
-  x.steps = static_cast<int>(to_double(row["steps"]));
+  x.steps = integer_field<int>(to_double(row["steps"]), "steps");
   x.mean_plan_time_s = to_double(row["mean_plan_time_s"]);
   x.mean_episodes = to_double(row["mean_episodes_per_step"]);
   x.median_episodes = to_double(row["median_episodes_per_step"]);
   x.first_episodes = to_double(row["first_episodes"]);
   x.terminal_reason = row["terminal_reason"];
-  x.depletions = static_cast<int>(to_double(row["depletions"]));
-  x.ignored_observations = static_cast<int>(to_double(row["ignored_observations"]));
-  x.fallback_actions = static_cast<int>(to_double(row["fallback_actions"]));
+  x.depletions = integer_field<int>(to_double(row["depletions"]), "depletions");
+  x.ignored_observations =
+      integer_field<int>(to_double(row["ignored_observations"]), "ignored_observations");
+  x.fallback_actions = integer_field<int>(to_double(row["fallback_actions"]), "fallback_actions");
   x.error = row["error"];
   x.final_reward = to_double(row["final_reward"]);
   x.action_counts = split_counts(row["action_counts"]);
@@ -162,11 +179,21 @@ void for_each_line(const std::string& path, OnLine&& on_line) {
   if (in.bad()) throw Error(ErrorCode::io, "reading the result file '" + path + "' failed", path);
 }
 
-Error malformed(const std::string& path, const char* what, int line_no) {
+Error malformed(const std::string& path, const std::string& what, int line_no) {
   return Error(ErrorCode::io,
                "the result file '" + path + "' has a malformed " + what +
                    "; repair or delete that line, or use a new --out file",
                path, line_no, 1);
+}
+
+template <class Read>
+RunRecord checked_record(const std::string& path, int line_no, Read&& read) {
+  try {
+    return read();
+  } catch (const BadIntegerField& bad) {
+    throw malformed(path, std::string("run record (its '") + bad.field + "' is not an integer)",
+                    line_no);
+  }
 }
 
 void read_jsonl(const std::string& path, ResultFileContents& out) {
@@ -177,7 +204,7 @@ void read_jsonl(const std::string& path, ResultFileContents& out) {
     const auto type = v.find("type");
     const std::string t = type != v.end() && type->is_string() ? type->get<std::string>() : "";
     if (t == "run")
-      attribution.run(record_from_json(v), line_no);
+      attribution.run(checked_record(path, line_no, [&] { return record_from_json(v); }), line_no);
     else if (t == "meta")
       attribution.meta(v);
   });
@@ -202,7 +229,7 @@ void read_csv(const std::string& path, ResultFileContents& out) {
     if (fields.size() != header.size()) throw malformed(path, "row", line_no);
     std::map<std::string, std::string> row;
     for (std::size_t i = 0; i < header.size(); ++i) row[header[i]] = fields[i];
-    attribution.run(record_from_csv(row), line_no);
+    attribution.run(checked_record(path, line_no, [&] { return record_from_csv(row); }), line_no);
   });
 }
 
