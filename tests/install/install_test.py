@@ -18,7 +18,8 @@ failures = []
 
 
 def run(cmd, check=True, **kw):
-    r = subprocess.run(cmd, capture_output=True, text=True, env=env, **kw)
+    kw.setdefault("env", env)
+    r = subprocess.run(cmd, capture_output=True, text=True, **kw)
     if check and r.returncode != 0:
         sys.exit(f"{' '.join(cmd)} exited {r.returncode}\n{r.stdout}\n{r.stderr}")
     return r
@@ -90,5 +91,19 @@ with tempfile.TemporaryDirectory(prefix="labecop-install-") as tmp:
     if shutil.which("readelf"):
         dyn = run(["readelf", "-d", cli]).stdout
         expect("[$ORIGIN/../lib]" in dyn, "the CLI's RUNPATH is $ORIGIN/../lib only")
+
+    # 4. The installed Python package finds the installed library next to it
+    #    (its _paths.py is relative), from the moved prefix.
+    pydir = os.path.join(prefix, "lib", "python3", "dist-packages")
+    if os.path.isdir(os.path.join(pydir, "labecop")):
+        r = run([sys.executable, "-c",
+                 "import labecop, sys; m = labecop.Model.scenario('light_dark_1d');"
+                 "p = labecop.Planner(m, 'pomcp', seed=3); p.reset(100);"
+                 "print(labecop.version(), p.plan(episodes=200) in range(5))"],
+                check=False, cwd=tmp, env=dict(env, PYTHONPATH=pydir))
+        expect(r.returncode == 0 and r.stdout.strip() == "0.1.0 True",
+               f"the installed Python package: {r.stdout}{r.stderr}")
+    else:
+        expect(False, f"no Python package under {pydir}")
 
 sys.exit(1 if failures else 0)
