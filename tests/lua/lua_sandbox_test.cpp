@@ -399,10 +399,12 @@ TEST(LuaErrors, LongScriptPathsAreShownInFull) {
 TEST(LuaErrors, ADirectoryIsNotAScript) {
   ModelSpec spec;
   spec.script_path = "/";
-  EXPECT_ERROR(load_error(spec), ErrorCode::invalid,
-               "the Lua script '/' is a directory; give the path of a .lua file");
+  EXPECT_ERROR(load_error(spec), ErrorCode::io,
+               "cannot read the Lua script '/': it is a directory, not a file");
   spec.script_path = "/dev/zero";
-  EXPECT_ERROR(load_error(spec), ErrorCode::invalid, "is not a regular file");
+  EXPECT_ERROR(
+      load_error(spec), ErrorCode::io,
+      "cannot read the Lua script '/dev/zero': it is a character device, not a regular file");
 }
 
 // ---- errors: line, function, traceback ----------------------------------------------
