@@ -45,6 +45,14 @@ if(NOT labecop_sanitize_list STREQUAL "")
   target_compile_options(labecop_sanitizers INTERFACE ${labecop_sanitize_flags}
                          -fno-omit-frame-pointer)
   target_link_options(labecop_sanitizers INTERFACE ${labecop_sanitize_flags})
+  if(CMAKE_C_COMPILER_ID MATCHES "Clang" AND "undefined" IN_LIST labecop_sanitize_names)
+    # clang links UBSan's C++ half (the vptr checks compiled into liblabecop.so) only
+    # into C++ programs; the C tests and examples that link the library need it too,
+    # and the C++ runtime it uses.
+    target_link_options(labecop_sanitizers INTERFACE
+                        $<$<LINK_LANGUAGE:C>:-fsanitize-link-c++-runtime>)
+    target_link_libraries(labecop_sanitizers INTERFACE $<$<LINK_LANGUAGE:C>:stdc++>)
+  endif()
   message(STATUS "labecop: sanitizers ${labecop_sanitize_list}")
 endif()
 
