@@ -23,11 +23,12 @@ compilers=()
 
 # The tests that run work on several threads: the experiment runner (ExperimentTest, the C ABI
 # experiments, the CLI runs, all with threads = 2 or all cores), and the cases named *Thread*
-# (script models and scenarios stepped on two threads at once).
-threaded_tests='ExperimentTest\.|Thread|Factory4DofModel\.IdenticalInputs|^c_abi$|^c_lua_abi$|^cli_run_|^cli_lua_run_'
+# (script models stepped on two threads at once). factory_4dof_test is left out: it
+# replaces the global operator new to count allocations, which TSan's runtime also defines.
+threaded_tests='ExperimentTest\.|Thread|^c_abi$|^c_lua_abi$|^cli_run_|^cli_lua_run_'
 
 # The executables those tests need; the TSan build makes only these.
-threaded_targets=(experiment_test lua_model_test factory_4dof_test labecop_c_abi_test
+threaded_targets=(experiment_test lua_model_test labecop_c_abi_test
                   labecop_lua_abi_test labecop-cli)
 
 # configure_and_build <dir> <sanitizers> [targets...]
