@@ -7,6 +7,7 @@ header's functions.
 usage: check_api_lists.py labecop.h c-api.md labecop.map liblabecop.so
 """
 import fnmatch
+import os
 import re
 import subprocess
 import sys
@@ -15,6 +16,10 @@ header_path, docs_path, map_path, lib_path = sys.argv[1:5]
 problems = []
 
 header = open(header_path, encoding="utf-8").read()
+# labecop.h keeps some sections in headers of its own that it includes.
+for part in re.findall(r'^#include "labecop/(labecop_\w+\.h)"', header, flags=re.M):
+    if part != "labecop_export.h":
+        header += open(os.path.join(os.path.dirname(header_path), part), encoding="utf-8").read()
 header = re.sub(r"/\*.*?\*/", " ", header, flags=re.S)  # a comment may say "LBC_API"
 declared = set(re.findall(r"\bLBC_API\b[^;{]*?\b(lbc_\w+)\s*\(", header))
 if len(declared) < 50:

@@ -143,77 +143,6 @@ LBC_API void lbc_set_log_handler(lbc_log_fn fn, void* payload, int max_level);
    Thread-safety: safe. */
 LBC_API int lbc_registry_json(char* buf, size_t capacity, size_t* needed);
 
-/* ---- typed registry --------------------------------------------------------- */
-
-/* The same scenarios, solvers and parameters as lbc_registry_json, typed and
-   indexed, for hosts without a JSON parser. The strings and arrays are the
-   registry's own and never change.
-   Ownership of every returned pointer: static storage; valid for the life of
-   the process; do not free. Thread-safety of every function here: safe. */
-
-/* What lbc_registry_count, _find, _get_entry and _get_param list. */
-#define LBC_REGISTRY_SCENARIOS 0     /* the native scenarios */
-#define LBC_REGISTRY_SOLVERS 1       /* the solvers */
-#define LBC_REGISTRY_SCRIPT_MODELS 2 /* one entry, "script", whose parameters are the
-                                        script engine's options (the [model] keys of a
-                                        script model); no entry in a build without Lua */
-
-/* Parameter types (lbc_param_info.type). */
-#define LBC_PARAM_REAL 0
-#define LBC_PARAM_INTEGER 1
-#define LBC_PARAM_BOOLEAN 2
-#define LBC_PARAM_STRING 3
-#define LBC_PARAM_REAL_LIST 4 /* a list of reals; a single number is a list of one */
-
-/* The number of entries of kind (an LBC_REGISTRY_* value) into *count.
-   Errors: LBC_EINVAL (an unknown kind, count NULL). */
-LBC_API int lbc_registry_count(int kind, size_t* count);
-
-/* The index of the entry called name into *index.
-   Errors: LBC_EINVAL, LBC_ENOTFOUND (the message lists the valid names). */
-LBC_API int lbc_registry_find(int kind, const char* name, size_t* index);
-
-/* A scenario, a solver or the script models. */
-typedef struct lbc_registry_entry {
-  uint32_t struct_size; /* sizeof(lbc_registry_entry), set by lbc_registry_entry_init */
-  const char* name;     /* "labecop", "light_dark_1d", "script" */
-  const char* doc;      /* a one-line description */
-  size_t num_params;    /* parameter indices are 0 .. num_params-1 */
-} lbc_registry_entry;
-
-LBC_API int lbc_registry_entry_init(lbc_registry_entry* entry, size_t size);
-
-/* Entry index of kind. Errors: LBC_EINVAL (bad kind, index out of range, entry
-   NULL or not initialised). */
-LBC_API int lbc_registry_get_entry(int kind, size_t index, lbc_registry_entry* entry);
-
-/* One parameter: its name, doc, type, range, default and allowed words. */
-typedef struct lbc_param_info {
-  uint32_t struct_size; /* sizeof(lbc_param_info), set by lbc_param_info_init */
-  const char* name;     /* dotted for nested tables: "discretisation.width" */
-  const char* doc;
-  int type;             /* an LBC_PARAM_* value */
-  double min;           /* inclusive bounds of REAL, INTEGER and REAL_LIST values; */
-  double max;           /* -INFINITY / INFINITY when unbounded or not numeric */
-  double default_real;  /* the default of a REAL (may be infinite) */
-  int64_t default_integer;    /* ... of an INTEGER */
-  int default_boolean;        /* ... of a BOOLEAN (0 or 1) */
-  const char* default_string; /* ... of a STRING; NULL for the other types */
-  const double* default_list; /* ... of a REAL_LIST (default_list_len values); else NULL */
-  size_t default_list_len;
-  const char* const* choices; /* the words a STRING allows (num_choices of them);
-                                 NULL when any string goes */
-  size_t num_choices;
-  const char* default_text; /* the default as TOML text: "20.0", "\"grid\"", "[1.0]" */
-} lbc_param_info;
-
-LBC_API int lbc_param_info_init(lbc_param_info* param, size_t size);
-
-/* Parameter param of entry index of kind, in the order `labecop-cli list`
-   shows them. Errors: LBC_EINVAL (bad kind, an index out of range, info NULL
-   or not initialised). */
-LBC_API int lbc_registry_get_param(int kind, size_t index, size_t param, lbc_param_info* info);
-
 /* ---- random numbers -------------------------------------------------------- */
 
 /* A seeded generator for lbc_model_step and lbc_model_sample_initial_state. */
@@ -339,141 +268,6 @@ LBC_API int lbc_model_obs_log_density(const lbc_model* model, const double* next
 LBC_API int lbc_model_is_terminal(const lbc_model* model, const double* state, size_t state_len,
                                   int* terminal);
 
-/* ---- host models --------------------------------------------------------------- */
-
-/* A model the host implements as C functions (docs/c-api.md, "Host models").
-   Every callback returns LBC_OK (0), or nonzero for a failure, which the
-   library reports as LBC_EMODEL naming the model and the callback:
-   "host model 'NAME': callback step returned 3: MESSAGE", with MESSAGE set by
-   lbc_callback_set_error. A NaN or +inf log-density, a non-finite reward or a
-   non-finite value in a state the callback wrote is an LBC_EMODEL error too.
-   Inside an experiment such an error fails that run alone; lbc_planner_*
-   return it. States are state_dim doubles, observations obs_dim doubles,
-   actions 0 .. num_actions-1.
-
-   Randomness: the lbc_rng* handed to a callback is the solver's (or filter's)
-   own generator, not a copy: draw from it with lbc_rng_uniform / _normal /
-   _integer / _uint64 and runs stay reproducible at a fixed seed. It is valid
-   for the call only; do not free, reseed or keep it.
-
-   Threads: the library makes one model instance per planner, per experiment
-   run and per worker thread; one instance is used by one thread at a time.
-   With payload_clone every instance gets its own payload,
-   payload_clone(payload), and the callbacks of different instances may run
-   at the same time on different threads (payload_clone and payload_free are
-   called one at a time, from any thread). Without payload_clone every
-   instance shares the host's payload and the library serialises every
-   callback call on it with one mutex per lbc_model_create_callbacks, so the
-   host needs no locking (and gets no parallel speed-up). Callbacks must not
-   call lbc_model_*, lbc_planner_* or lbc_experiment_* functions (that mutex
-   is not recursive); the lbc_rng_* functions and lbc_callback_set_error are
-   fine. A callback must not unwind: a C++ host catches its exceptions inside
-   and returns nonzero.
-
-   Lifetime: payload (and the host's memory it reaches) must stay valid as long
-   as the lbc_model or anything made from it (planners, experiments it is bound
-   to) lives. The strings and arrays of the table are copied. */
-
-typedef struct lbc_model_callbacks {
-  uint32_t struct_size; /* sizeof(lbc_model_callbacks), set by lbc_model_callbacks_init */
-  const char* name;     /* the model's name in errors and results; copied */
-  int state_dim;        /* > 0 */
-  int obs_dim;          /* > 0 */
-  int num_actions;      /* > 0 */
-  const char* const* action_names; /* num_actions strings, copied; NULL: "a0", "a1", ... */
-  double discount;                 /* in (0, 1] */
-  int max_steps;                   /* default run length (steps), > 0 */
-
-  /* ---- required -------------------------------------------------------- */
-  /* A state of the initial belief b0 into state. */
-  int (*sample_initial_state)(void* payload, lbc_rng* rng, double* state);
-  /* The generative model: from state and action draw next_state, obs, the
-     reward and *terminal (1 when next_state is terminal; preset to 0). */
-  int (*step)(void* payload, const double* state, int action, lbc_rng* rng, double* next_state,
-              double* obs, double* reward, int* terminal);
-  /* log Z(next_state, action, obs), natural log, up to a constant that
-     depends only on (action, obs); -INFINITY: impossible. */
-  int (*obs_log_density)(void* payload, const double* next_state, int action, const double* obs,
-                         double* log_density);
-
-  /* ---- optional: NULL when absent ------------------------------------- */
-  /* log Z of n states (row-major, n * state_dim values) into log_densities;
-     without it the library calls obs_log_density n times. */
-  int (*obs_log_density_batch)(void* payload, const double* states, size_t n, int action,
-                               const double* obs, double* log_densities);
-  /* For Gaussian observations o = mean + N(0, std_k^2) per component: set
-     *is_gaussian = 1 and mean, std (obs_dim values each) when that holds for
-     (next_state, action), and obs_log_density must then be exactly the
-     normalised Gaussian log-density; LABECOP caches the prediction
-     (docs/solvers.md, LABECOP). *is_gaussian = 0 otherwise. */
-  int (*predict_gaussian_observation)(void* payload, const double* next_state, int action,
-                                      double* mean, double* std, int* is_gaussian);
-  /* *terminal = 1 when state is terminal. NULL: a state is terminal only
-     when step says so. */
-  int (*is_terminal)(void* payload, const double* state, int* terminal);
-  /* A leaf value of state, reached at depth (root = 1) by prev_action; 0 for
-     terminal states; it must not read what the agent could not know.
-     NULL: random rollouts (or rollout_action) estimate leaves. */
-  int (*heuristic)(void* payload, const double* state, int prev_action, int depth,
-                   double* value);
-  /* The rollout policy of the default leaf estimate: *action in 0 ..
-     num_actions-1, or -1 for a uniformly random one. */
-  int (*rollout_action)(void* payload, const double* state, lbc_rng* rng, int* action);
-  /* DESPOT's upper bound U(state) >= the value of every policy from state.
-     NULL: the reward bounds give max(r_max, 0) / (1 - discount). */
-  int (*despot_upper_bound)(void* payload, const double* state, double* value);
-  /* DESPOT's lower bound: the value from state of one blind action sequence
-     starting with particle_lower_bound_action. NULL: the reward bounds give
-     min(r_min, 0) / (1 - discount). */
-  int (*particle_lower_bound)(void* payload, const double* state, double* value);
-  /* States consistent with (action, obs) for the belief filter's depletion
-     recovery: up to n rows (n * state_dim values) into states, their number
-     into *written (0: none; more than n is an error). */
-  int (*sample_consistent_states)(void* payload, int action, const double* obs, size_t n,
-                                  lbc_rng* rng, double* states, size_t* written);
-  /* One payload per model instance: returns a new payload for an instance
-     (NULL: failure), released by payload_free. NULL: all instances share
-     payload and their calls are serialised. */
-  void* (*payload_clone)(void* payload);
-  /* Frees a payload made by payload_clone (never the host's original). */
-  void (*payload_free)(void* payload);
-
-  /* ---- optional facts ------------------------------------------------- */
-  int has_reward_bounds; /* 1: every one-step reward lies in [reward_min, reward_max] */
-  double reward_min;
-  double reward_max;
-  int particle_lower_bound_action; /* the first action of particle_lower_bound's policy */
-  int deterministic_transitions;   /* 1: step's next_state depends on (state, action) only,
-                                      so the filter's re-proposing cannot help */
-  const int* observation_informative; /* num_actions flags, copied; 0: log Z is constant over
-                                         states for that action (no re-weighting).
-                                         NULL: every action informative */
-  const double* observation_lo;       /* obs_dim bounds each, copied, for the distance */
-  const double* observation_hi;       /* discretiser's scaling; NULL: unbounded */
-} lbc_model_callbacks;
-
-/* Zeroes the table (every field 0 or NULL; discount and max_steps must then
-   be set) and sets struct_size. Errors: LBC_EINVAL (NULL, or size < sizeof(lbc_model_callbacks)). */
-LBC_API int lbc_model_callbacks_init(lbc_model_callbacks* cb, size_t size);
-
-/* Makes a model of the host's callbacks; it works wherever a native model
-   does (lbc_planner_create, lbc_model_step, lbc_experiment_bind_model).
-   Nullable: payload (then callbacks receive NULL).
-   Ownership: *out is yours; release it with lbc_model_free. payload stays the
-   host's (see Lifetime above).
-   Errors: LBC_EINVAL (NULL, struct_size not set by lbc_model_callbacks_init
-   or newer than this library, a dimension <= 0, a required callback NULL,
-   discount outside (0, 1], max_steps <= 0, payload_clone without
-   payload_free; the message names the field). */
-LBC_API int lbc_model_create_callbacks(lbc_model** out, const lbc_model_callbacks* cb,
-                                       void* payload);
-
-/* From inside a failing callback: the message the library reports with its
-   LBC_EMODEL error. It is kept per thread until the library reads it after
-   the next failing callback on this thread, so set it just before returning
-   nonzero. Nullable: message. Thread-safety: per thread. */
-LBC_API void lbc_callback_set_error(const char* message);
-
 /* ---- planners ------------------------------------------------------------------ */
 
 /* A solver instance with its search structures, its own model instance and
@@ -584,61 +378,6 @@ LBC_API int lbc_planner_belief_info(const lbc_planner* planner, lbc_belief_info*
 LBC_API int lbc_planner_belief_particles(const lbc_planner* planner, double* states,
                                          size_t states_capacity, double* log_weights,
                                          size_t weights_capacity, size_t* n_particles);
-
-/* ---- typed parameters -------------------------------------------------------- */
-
-/* A set of named, typed parameter values: the typed form of the TOML text
-   that lbc_model_create and lbc_planner_create take. Setting a name again
-   replaces its value. Names and values are checked when the set is used,
-   against the scenario's, solver's or script engine's table, with the same
-   rules and messages as TOML text; each problem cites the setter
-   ("lbc_params_set_real c: error: 'c' = -1.0 is outside [0, inf] in params
-   of solver labecop"). A set may be used for any number of creations.
-   Thread-safety: one thread at a time per set; a set that no thread changes
-   may be used by several creations at once. */
-typedef struct lbc_params lbc_params;
-
-/* Ownership: *out is yours; release it with lbc_params_free.
-   Errors: LBC_EINVAL (out is NULL). */
-LBC_API int lbc_params_create(lbc_params** out);
-
-/* Nullable: params. */
-LBC_API void lbc_params_free(lbc_params* params);
-
-/* Each sets name (dotted for nested tables: "discretisation.kind") to value;
-   an integer also fits a REAL parameter and a real a REAL_LIST one, as in TOML.
-   Errors: LBC_EINVAL (params or name NULL, name empty, a NULL string or list). */
-LBC_API int lbc_params_set_real(lbc_params* params, const char* name, double value);
-LBC_API int lbc_params_set_int(lbc_params* params, const char* name, int64_t value);
-LBC_API int lbc_params_set_bool(lbc_params* params, const char* name, int value);
-LBC_API int lbc_params_set_string(lbc_params* params, const char* name, const char* value);
-LBC_API int lbc_params_set_real_list(lbc_params* params, const char* name, const double* values,
-                                     size_t count);
-
-/* As lbc_model_create, with typed parameters.
-   Nullable: params (NULL gives the defaults).
-   Ownership: *out is yours; release it with lbc_model_free.
-   Errors: LBC_EINVAL, LBC_ENOTFOUND (unknown scenario), LBC_ECONFIG (bad
-   parameters; the message names each setter). */
-LBC_API int lbc_model_create_params(lbc_model** out, const char* scenario,
-                                    const lbc_params* params);
-
-/* As lbc_model_create_script, with typed parameters (the script's `params`
-   table, free-form) and typed engine options (LBC_REGISTRY_SCRIPT_MODELS).
-   Nullable: params, options.
-   Ownership: *out is yours; release it with lbc_model_free.
-   Errors: LBC_EINVAL, LBC_ENOTFOUND, LBC_ECONFIG (bad options), LBC_ESCRIPT,
-   LBC_EUNSUPPORTED (no Lua). */
-LBC_API int lbc_model_create_script_params(lbc_model** out, const char* script_path,
-                                           const lbc_params* params, const lbc_params* options);
-
-/* As lbc_planner_create, with typed parameters.
-   Nullable: params (NULL gives the defaults).
-   Ownership: *out is yours; release it with lbc_planner_free.
-   Errors: LBC_EINVAL, LBC_ENOTFOUND (unknown solver), LBC_ECONFIG (bad
-   parameters), LBC_EUNSUPPORTED (the model lacks what the solver needs). */
-LBC_API int lbc_planner_create_params(lbc_planner** out, const lbc_model* model,
-                                      const char* solver, const lbc_params* params, uint64_t seed);
 
 /* ---- experiments ----------------------------------------------------------------- */
 
@@ -833,5 +572,9 @@ LBC_API int lbc_experiment_result(const lbc_experiment* experiment, size_t index
 #ifdef __cplusplus
 } /* extern "C" */
 #endif
+
+/* Parts of this header kept in their own files (include labecop.h, not them): */
+#include "labecop/labecop_params.h"     /* typed registry and typed parameters */
+#include "labecop/labecop_host_model.h" /* models the host implements as callbacks */
 
 #endif /* LABECOP_H */
