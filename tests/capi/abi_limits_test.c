@@ -8,19 +8,8 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "labecop/labecop.h"
+#include "check.h"
 
-static int failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                              \
-    }                                                                          \
-  } while (0)
-
-/* The call fails with `want` and its message contains `text`. */
 #define CHECK_REFUSED(call, want, text)                                                     \
   do {                                                                                      \
     lbc_clear_error();                                                                      \
@@ -31,16 +20,6 @@ static int failures = 0;
               lbc_status_name(want), (text));                                               \
       ++failures;                                                                           \
     }                                                                                       \
-  } while (0)
-
-#define CHECK_OK(call)                                                                     \
-  do {                                                                                     \
-    const int status_ = (call);                                                            \
-    if (status_ != LBC_OK) {                                                               \
-      fprintf(stderr, "%s:%d: %s returned %s: %s\n", __FILE__, __LINE__, #call,            \
-              lbc_status_name(status_), lbc_last_error()->message);                        \
-      ++failures;                                                                          \
-    }                                                                                      \
   } while (0)
 
 static void test_particle_counts(lbc_planner* p) {
