@@ -4,6 +4,7 @@ import dataclasses
 import os
 
 from . import _library as L
+from ._owned import OwnedHandle
 from . import _toml
 from .errors import check, read_text
 
@@ -39,9 +40,11 @@ def doubles(values, length, what):
     return (ctypes.c_double * length)(*values)
 
 
-class Model:
+class Model(OwnedHandle):
     """Make one with Model.scenario, Model.lua or Model.from_python."""
-    _handle = None  # set once the C object exists; close() and __del__ need it
+
+    _free_function = "lbc_model_free"
+    _what = "labecop.Model: the model"
 
     def __init__(self, handle, keepalive=None):
         self._handle = handle
@@ -91,26 +94,6 @@ class Model:
         from .callbacks import create_python_model
         handle, keepalive = create_python_model(obj)
         return cls(handle, keepalive)
-
-    def close(self):
-        if self._handle:
-            L.lib.lbc_model_free(self._handle)
-        self._handle = None
-
-    def __del__(self):
-        self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    @property
-    def handle(self):
-        if not self._handle:
-            raise ValueError("labecop.Model: the model is closed")
-        return self._handle
 
     name = property(lambda self: self.info.name)
     state_dim = property(lambda self: self.info.state_dim)

@@ -4,6 +4,7 @@ import dataclasses
 import math
 
 from . import _library as L
+from ._owned import OwnedHandle
 from . import _toml
 from .errors import check
 from .model import doubles
@@ -39,10 +40,12 @@ class Belief:
         return [x / total for x in w]
 
 
-class Planner:
+class Planner(OwnedHandle):
     """Planner(model, "labecop", seed=1, c=20.0): the solver's parameters as keywords (nested
     ones as dicts: discretisation={"kind": "grid", "width": 1.0})."""
-    _handle = None  # set once the C object exists; close() and __del__ need it
+
+    _free_function = "lbc_planner_free"
+    _what = "labecop.Planner: the planner"
 
     def __init__(self, model, solver, seed=1, **params):
         out = ctypes.c_void_p()
@@ -52,26 +55,6 @@ class Planner:
         self._handle = out.value
         self.model = model  # a Python model's callbacks must outlive the planner
         self.solver = solver
-
-    def close(self):
-        if self._handle:
-            L.lib.lbc_planner_free(self._handle)
-        self._handle = None
-
-    def __del__(self):
-        self.close()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    @property
-    def handle(self):
-        if not self._handle:
-            raise ValueError("labecop.Planner: the planner is closed")
-        return self._handle
 
     def reset(self, particles=1000):
         """A new run: forget the search; the belief becomes `particles` samples of b0."""
