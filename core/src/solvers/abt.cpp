@@ -80,9 +80,9 @@ AbtPlanner::AbtPlanner(const Model& model, const AbtOptions& options, std::uint6
       discount_(model.discount()),
       rng_(seed),
       discretiser_(options.discretisation, model),
-      leaf_(model, max_depth_) {
+      leaf_(model, max_depth_),
+      exploration_(model, options.c, options.c_rel, "abt") {
   if (num_actions_ < 1) throw Error(ErrorCode::invalid, "abt: the model has no actions");
-  if (!(options.c >= 0.0)) throw Error(ErrorCode::config, "abt: c must be >= 0");
   tree_.num_actions = spare_.num_actions = num_actions_;
   state_.resize(static_cast<std::size_t>(model.state_dim()));
   next_state_.resize(state_.size());
@@ -146,9 +146,10 @@ int AbtPlanner::select_action(int node) {
     const std::size_t ba = tree_.slot(node, a);
     const std::int64_t n = tree_.visits[ba];
     if (n == 0) continue;  // only visited actions compete once the queue is empty
-    best.offer(
-        a, tree_search::ucb1(tree_.total_q[ba] / static_cast<double>(n), n, log_total, options_.c),
-        rng_);
+    best.offer(a,
+               tree_search::ucb1(tree_.total_q[ba] / static_cast<double>(n), n, log_total,
+                                 exploration_.value()),
+               rng_);
   }
   return best.best();
 }
@@ -211,6 +212,7 @@ void AbtPlanner::backup(int first_entry, double last_value) {
   for (auto e = static_cast<std::ptrdiff_t>(histories_.node.size()) - 2; e >= first_entry; --e) {
     const auto i = static_cast<std::size_t>(e);
     q = histories_.reward[i] + discount_ * q;
+    if (e == first_entry) exploration_.observe_return(q);
     const auto b = static_cast<std::size_t>(histories_.node[i]);
     const std::size_t ba = tree_.slot(static_cast<int>(b), histories_.action[i]);
     ++tree_.visits[ba];
@@ -273,6 +275,7 @@ int AbtPlanner::plan(const ParticleBelief& belief, const Budget& budget, int ste
     have_root_ = true;
   }
   const bool weighted = register_root_particles(belief);
+  exploration_.start_search();
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {
     ++episodes;  // one single_search (docs/solvers.md §Shared.1)
@@ -327,9 +330,10 @@ const ParamBinder<AbtOptions>& abt_params() {
   static const ParamBinder<AbtOptions> binder =
       ParamBinder<AbtOptions>()
           .real(&AbtOptions::c, "c",
-                "UCB1 exploration constant (the paper's tuned values: 10 LightDark1D, 550 "
+                "UCB1 exploration constant; -1: c_rel times the spread of returns (the paper's "
+                "tuned values: 10 LightDark1D, 550 "
                 "Passage, 20 4DOF-Factory)",
-                0.0)
+                ExplorationConstant::kRelative)
           .integer(&AbtOptions::max_depth, "max_depth",
                    "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0)
           .choice(&AbtOptions::estimator, "estimator",
@@ -339,7 +343,8 @@ const ParamBinder<AbtOptions>& abt_params() {
           .boolean(&AbtOptions::reuse_tree, "reuse_tree",
                    "keep the subtree of the real action and observation across steps (OPPT); "
                    "false rebuilds the tree at every step")
-          .group(&AbtOptions::discretisation, discretisation_params());
+          .group(&AbtOptions::discretisation, discretisation_params())
+          .real(&AbtOptions::c_rel, "c_rel", kRelativeExplorationDoc, 0.0);
   return binder;
 }
 

@@ -8,6 +8,7 @@
 #include "labecop/discretiser.hpp"
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
+#include "labecop/solvers/exploration.hpp"
 #include "tree_reroot.hpp"
 #include "tree_search_util.hpp"
 
@@ -16,12 +17,12 @@ namespace labecop {
 enum class AbtEstimator { max, mean };
 
 struct AbtOptions {
-  double c =
-      2.0;  // UCB1 constant (OPPT's default ucb(2.0); per problem, docs/solvers.md §Shared.10)
+  double c = ExplorationConstant::kRelative;  // UCB1 constant (docs/solvers.md §Shared.5)
   int max_depth = 0;  // 0: default_max_depth(discount); relative to the current belief
   AbtEstimator estimator = AbtEstimator::max;
   bool reuse_tree = true;  // keep the matched subtree across real steps (docs/solvers.md §ABT.4)
   DiscretiserConfig discretisation;
+  double c_rel = ExplorationConstant::kDefaultRelative;
 };
 
 class AbtPlanner final : public Planner {
@@ -112,6 +113,7 @@ class AbtPlanner final : public Planner {
   Rng rng_;
   ObservationDiscretiser discretiser_;
   LeafEstimator leaf_;
+  ExplorationConstant exploration_;
   Tree tree_, spare_;
   Histories histories_;
   bool have_root_ = false;

@@ -74,6 +74,7 @@ LabecopPlanner::LabecopPlanner(const Model& model, const LabecopOptions& options
       options_(options),
       rng_(seed),
       leaf_(model, options.max_depth > 0 ? options.max_depth : default_max_depth(model.discount())),
+      exploration_(model, options.c, options.c_rel, "labecop"),
       dim_(static_cast<std::size_t>(model.state_dim())),
       obs_dim_(static_cast<std::size_t>(model.obs_dim())),
       num_actions_(model.num_actions()) {
@@ -169,6 +170,7 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   if (belief.state_dim() != model_.state_dim())
     throw Error(ErrorCode::invalid, "labecop: belief and model state sizes differ");
   clear();
+  exploration_.start_search();
   root_ = &belief;
   // Root weights w0 relative to the heaviest particle, so Σ w0 cannot overflow.
   const auto lw = belief.log_weights();
@@ -320,6 +322,7 @@ void LabecopPlanner::sample_episode() {
   const int length = static_cast<int>(episode_actions_.size());
   if (length >= steps_left_) leaf = Leaf::end_of_run;  // the run really ends there
   back_up(length, leaf_value(leaf, length));
+  if (length >= 1) exploration_.observe_return(depth_[0].value);
   insert_episode(length, log_w0);
 }
 
@@ -334,7 +337,7 @@ LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
     else
       compute_stats(nodes_[static_cast<std::size_t>(node)], at);
     stats_.max_depth_reached = std::max(stats_.max_depth_reached, d);
-    const ActionChoice choice = select_action(at.stats, options_.c, rng_, ties_);
+    const ActionChoice choice = select_action(at.stats, exploration_.value(), rng_, ties_);
     at.action = choice.action;
     at.self_logw = self_logw;
     const StepResult r = step_episode(choice.action, self_logw);
@@ -553,7 +556,9 @@ namespace {
 const ParamBinder<LabecopOptions>& labecop_params() {
   static const ParamBinder<LabecopOptions> binder =
       ParamBinder<LabecopOptions>()
-          .real(&LabecopOptions::c, "c", "UCB1 exploration constant", 0.0)
+          .real(&LabecopOptions::c, "c",
+                "UCB1 exploration constant; -1: c_rel times the spread of returns",
+                ExplorationConstant::kRelative)
           .integer(&LabecopOptions::max_depth, "max_depth",
                    "depth cap (0: ceil(ln 0.01 / ln gamma)); capped by the steps left", 0)
           .choice(&LabecopOptions::bellman_max, "backup",
@@ -569,7 +574,8 @@ const ParamBinder<LabecopOptions>& labecop_params() {
           .integer(&LabecopOptions::max_extracted, "max_extracted",
                    "keep a stratified subsample of at most this many entries per depth (0: all)", 0)
           .boolean(&LabecopOptions::belief_leaf, "belief_leaf",
-                   "use the model's belief-level leaf estimate when it has one (e.g. passage)");
+                   "use the model's belief-level leaf estimate when it has one (e.g. passage)")
+          .real(&LabecopOptions::c_rel, "c_rel", kRelativeExplorationDoc, 0.0);
   return binder;
 }
 

@@ -54,9 +54,9 @@ PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std:
       discount_(model.discount()),
       rng_(seed),
       discretiser_(options.discretisation, model),
-      leaf_(model, max_depth_) {
+      leaf_(model, max_depth_),
+      exploration_(model, options.c, options.c_rel, "pomcp") {
   if (num_actions_ < 1) throw Error(ErrorCode::invalid, "pomcp: the model has no actions");
-  if (!(options.c >= 0.0)) throw Error(ErrorCode::config, "pomcp: c must be >= 0");
   tree_.num_actions = spare_.num_actions = num_actions_;
   state_.resize(static_cast<std::size_t>(model.state_dim()));
   next_state_.resize(state_.size());
@@ -81,10 +81,10 @@ int PomcpPlanner::select_action(int node) {
   tree_search::RandomArgmax best;
   for (int a = 0; a < num_actions_; ++a) {
     const std::size_t ha = tree_.slot(node, a);
-    best.offer(
-        a,
-        tree_search::ucb1(tree_.action_value[ha], tree_.action_visits[ha], log_total, options_.c),
-        rng_);
+    best.offer(a,
+               tree_search::ucb1(tree_.action_value[ha], tree_.action_visits[ha], log_total,
+                                 exploration_.value()),
+               rng_);
   }
   return best.best();
 }
@@ -128,6 +128,7 @@ void PomcpPlanner::simulate(std::span<const double> root_state) {
     const std::int64_t n = ++tree_.action_visits[ha];
     tree_.action_value[ha] += (value - tree_.action_value[ha]) / static_cast<double>(n);
   }
+  exploration_.observe_return(value);
 }
 
 int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int steps_left) {
@@ -144,6 +145,7 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
     have_root_ = true;
   }
   sampler_.prepare(belief);
+  exploration_.start_search();
 
   std::int64_t episodes = 0;
   while (!clock.exhausted(episodes)) {
@@ -193,15 +195,16 @@ const ParamBinder<PomcpOptions>& pomcp_params() {
   static const ParamBinder<PomcpOptions> binder =
       ParamBinder<PomcpOptions>()
           .real(&PomcpOptions::c, "c",
-                "UCB1 exploration constant (the paper's tuned values: 40 LightDark1D, 400 "
-                "Passage, 20 4DOF-Factory)",
-                0.0)
+                "UCB1 exploration constant; -1: c_rel times the spread of returns (the paper's "
+                "tuned values: 40 LightDark1D, 400 Passage, 20 4DOF-Factory)",
+                ExplorationConstant::kRelative)
           .integer(&PomcpOptions::max_depth, "max_depth",
                    "search depth cap; 0 = ceil(ln 0.01 / ln discount)", 0)
           .boolean(&PomcpOptions::reuse_tree, "reuse_tree",
                    "keep the subtree of the executed action and observation between steps (its "
                    "statistics only; root particles always come from the belief filter)")
-          .group(&PomcpOptions::discretisation, discretisation_params());
+          .group(&PomcpOptions::discretisation, discretisation_params())
+          .real(&PomcpOptions::c_rel, "c_rel", kRelativeExplorationDoc, 0.0);
   return binder;
 }
 

@@ -8,16 +8,18 @@
 #include "labecop/discretiser.hpp"
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
+#include "labecop/solvers/exploration.hpp"
 #include "tree_reroot.hpp"
 #include "tree_search_util.hpp"
 
 namespace labecop {
 
 struct PomcpOptions {
-  double c = 1.0;           // UCB1 exploration constant (per problem, docs/solvers.md §Shared.10)
-  int max_depth = 0;        // 0: default_max_depth(discount)
+  double c = ExplorationConstant::kRelative;  // UCB1 constant (docs/solvers.md §Shared.5)
+  int max_depth = 0;                          // 0: default_max_depth(discount)
   bool reuse_tree = false;  // keep the matched subtree's statistics between real steps
   DiscretiserConfig discretisation;
+  double c_rel = ExplorationConstant::kDefaultRelative;
 };
 
 class PomcpPlanner final : public Planner {
@@ -83,6 +85,7 @@ class PomcpPlanner final : public Planner {
   Rng rng_;
   ObservationDiscretiser discretiser_;
   LeafEstimator leaf_;
+  ExplorationConstant exploration_;
   Tree tree_, spare_;  // spare_: compaction target when the tree is reused
   bool have_root_ = false;
   tree_search::RootSampler sampler_;

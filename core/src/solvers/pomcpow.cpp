@@ -23,6 +23,7 @@ PomcpowPlanner::PomcpowPlanner(const Model& model, const PomcpowOptions& options
                                std::uint64_t seed)
     : model_(model),
       options_(options),
+      exploration_(model, options.c, options.c_rel, "pomcpow"),
       rng_(seed),
       leaf_(model, 1),
       num_actions_(model.num_actions()),
@@ -97,7 +98,7 @@ int PomcpowPlanner::select_action_node(int h) {
     else if (a_n_[i] == 0)
       score = kInf;
     else
-      score = a_v_[i] + options_.c * std::sqrt(log_n / static_cast<double>(a_n_[i]));
+      score = a_v_[i] + exploration_.value() * std::sqrt(log_n / static_cast<double>(a_n_[i]));
     if (score > best) {
       best = score;
       chosen = ha;
@@ -261,6 +262,7 @@ int PomcpowPlanner::plan(const ParticleBelief& belief, const Budget& budget, int
   leaf_.set_max_depth(std::min(max_depth_, steps_left_));
 
   clear_tree();
+  exploration_.start_search();
   if (budget.episodes > 0) {
     // Every iteration adds at most one observation node and |A| action nodes.
     const auto expected = static_cast<std::size_t>(2 * budget.episodes + 1);
@@ -288,7 +290,7 @@ int PomcpowPlanner::plan(const ParticleBelief& belief, const Budget& budget, int
       ++stats_.terminal_samples;
       continue;
     }
-    simulate(0, s, -1, 1);
+    exploration_.observe_return(simulate(0, s, -1, 1));
   }
 
   // MaxQ over the visited root actions (docs/solvers.md §POMCPOW.5, decision J4), ties at random;
@@ -333,7 +335,9 @@ const ParamBinder<PomcpowOptions>& pomcpow_params() {
   static const ParamBinder<PomcpowOptions> binder =
       ParamBinder<PomcpowOptions>()
           .real(&PomcpowOptions::c, "c",
-                "UCB exploration constant (paper: LightDark1D 80, Passage 500)", 0.0)
+                "UCB exploration constant; -1: c_rel times the spread of returns (paper: "
+                "LightDark1D 80, Passage 500)",
+                ExplorationConstant::kRelative)
           .real(&PomcpowOptions::k_o, "k_o",
                 "observation widening: a new child when n_children <= k_o * n^alpha_o", 0.0)
           .real(&PomcpowOptions::alpha_o, "alpha_o", "observation widening exponent", 0.0, 1.0)
@@ -343,7 +347,8 @@ const ParamBinder<PomcpowOptions>& pomcpow_params() {
                   {{"matched", false}, {"resample", true}},
                   "when widening repeats an observation: keep its child (the paper), or draw "
                   "from generated(ha) (POMCPOW.jl; unbiased for informative discrete "
-                  "observations)");
+                  "observations)")
+          .real(&PomcpowOptions::c_rel, "c_rel", kRelativeExplorationDoc, 0.0);
   return binder;
 }
 

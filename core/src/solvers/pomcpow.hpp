@@ -9,12 +9,13 @@
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
 #include "labecop/rng.hpp"
+#include "labecop/solvers/exploration.hpp"
 
 namespace labecop {
 
 struct PomcpowOptions {
-  double c = 80.0;    // UCB constant
-  double k_o = 3.25;  // observation widening: n_children <= k_o * n^alpha_o
+  double c = ExplorationConstant::kRelative;  // UCB constant (docs/solvers.md §Shared.5)
+  double k_o = 3.25;                          // observation widening: n_children <= k_o * n^alpha_o
   double alpha_o = 0.01;
   int max_depth = 0;  // 0: ceil(ln 0.01 / ln gamma)
   // After widening generated an observation that already has a child: keep
@@ -23,6 +24,7 @@ struct PomcpowOptions {
   // the matched child weights its particles by Z twice (the observation was
   // already drawn from Z), i.e. by Z^2; the draw keeps B(h) unbiased.
   bool resample_repeat = false;
+  double c_rel = ExplorationConstant::kDefaultRelative;
 };
 
 class PomcpowPlanner final : public Planner {
@@ -87,6 +89,7 @@ class PomcpowPlanner final : public Planner {
 
   const Model& model_;
   PomcpowOptions options_;
+  ExplorationConstant exploration_;
   Rng rng_;
   LeafEstimator leaf_;
   int num_actions_, state_dim_, obs_dim_;

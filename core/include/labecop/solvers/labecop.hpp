@@ -21,18 +21,20 @@
 
 #include "labecop/leaf.hpp"
 #include "labecop/planner.hpp"
+#include "labecop/solvers/exploration.hpp"
 
 namespace labecop {
 
 struct LabecopOptions {
-  double c = 1.0;           // UCB constant
-  int max_depth = 0;        // 0: ceil(ln 0.01 / ln γ)
-  bool bellman_max = true;  // backup = bellman_max | monte_carlo
+  double c = ExplorationConstant::kRelative;  // UCB constant (docs/solvers.md §Shared.5)
+  int max_depth = 0;                          // 0: ceil(ln 0.01 / ln γ)
+  bool bellman_max = true;                    // backup = bellman_max | monte_carlo
   bool count_ended_in_nplus = true;
   bool final_max_visits = false;                           // final_action = max_q | max_visits
   double trunc = std::numeric_limits<double>::infinity();  // relative log-weight truncation
   std::size_t max_extracted = 0;                           // 0: unlimited
   bool belief_leaf = true;  // use the model's belief-level leaf when it has one
+  double c_rel = ExplorationConstant::kDefaultRelative;
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -151,6 +153,7 @@ class LabecopPlanner final : public Planner {
   LabecopOptions options_;
   Rng rng_;
   LeafEstimator leaf_;
+  ExplorationConstant exploration_;
   std::unique_ptr<BeliefLeaf> belief_leaf_;
   std::size_t dim_, obs_dim_;
   int num_actions_;
