@@ -29,16 +29,22 @@ static void test_labecop_parameters(void) {
   CHECK_OK(lbc_registry_get_entry(LBC_REGISTRY_SOLVERS, at, &e));
   CHECK(strcmp(e.name, "labecop") == 0 && strncmp(e.doc, "LABECOP: ", 9) == 0);
 
-  static const char* names[] = {
-      "c",     "max_depth",     "backup",     "count_ended_in_nplus", "final_action",
-      "trunc", "max_extracted", "belief_leaf"};
+  static const char* names[] = {"c",
+                                "max_depth",
+                                "backup",
+                                "count_ended_in_nplus",
+                                "final_action",
+                                "trunc",
+                                "max_extracted",
+                                "belief_leaf",
+                                "c_rel"};
   static const int types[] = {LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_STRING,
                               LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,  LBC_PARAM_REAL,
-                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN};
-  static const char* defaults[] = {"1.0", "0",   "\"bellman_max\"", "true", "\"max_q\"", "inf",
-                                   "0",   "true"};
-  CHECK(e.num_params == 8);
-  for (size_t i = 0; i < 8 && i < e.num_params; ++i) {
+                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL};
+  static const char* defaults[] = {"-1.0", "0",  "\"bellman_max\"", "true", "\"max_q\"", "inf", "0",
+                                   "true", "0.5"};
+  CHECK(e.num_params == 9);
+  for (size_t i = 0; i < 9 && i < e.num_params; ++i) {
     const lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", i);
     printf("  %-22s type %d default %s\n", p.name, p.type, p.default_text);
     CHECK(strcmp(p.name, names[i]) == 0);
@@ -47,7 +53,7 @@ static void test_labecop_parameters(void) {
     CHECK(p.doc[0] != '\0');
   }
   lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", 0); /* c */
-  CHECK(p.default_real == 1.0 && p.min == 0.0 && p.max == INFINITY && p.choices == NULL);
+  CHECK(p.default_real == -1.0 && p.min == -1.0 && p.max == INFINITY && p.choices == NULL);
   p = param_of(LBC_REGISTRY_SOLVERS, "labecop", 1); /* max_depth: unbounded above */
   CHECK(p.default_integer == 0 && p.min == 0.0 && p.max == INFINITY);
   p = param_of(LBC_REGISTRY_SOLVERS, "labecop", 2); /* backup */
@@ -106,8 +112,8 @@ static void test_registry_errors(void) {
   CHECK_FAILS_WITH(lbc_registry_find(LBC_REGISTRY_SOLVERS, "labecopp", &n), LBC_ENOTFOUND,
                    "unknown solver 'labecopp'; did you mean 'labecop'? (valid solvers: labecop, "
                    "pomcpow, pomcp, abt, despot)");
-  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 8, &p), LBC_EINVAL,
-                   "lbc_registry_get_param: parameter index 8 >= the 8 parameters of 'labecop'");
+  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 9, &p), LBC_EINVAL,
+                   "lbc_registry_get_param: parameter index 9 >= the 9 parameters of 'labecop'");
   CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 5, 0, &p), LBC_EINVAL,
                    "lbc_registry_get_param: entry index 5 >= 5 entries of kind 1");
 }
@@ -218,9 +224,9 @@ static lbc_params* new_params(void) {
 
 static void test_typed_errors_like_toml(void) {
   lbc_params* p = new_params();
-  lbc_params_set_real(p, "c", -1.0);
-  check_like_toml(p, "c = -1.0", "lbc_params_set_real c");
-  CHECK(strcmp(toml_reason, "'c' = -1.0 is outside [0, inf] in params of solver pomcp") == 0);
+  lbc_params_set_real(p, "c", -2.0);
+  check_like_toml(p, "c = -2.0", "lbc_params_set_real c");
+  CHECK(strcmp(toml_reason, "'c' = -2.0 is outside [-1, inf] in params of solver pomcp") == 0);
 
   p = new_params();
   lbc_params_set_real(p, "cc", 1.0);

@@ -76,8 +76,8 @@ def case_check_bad():
     require(f"{bad}:5:1: error:" in p.stderr and p.stdout == "", "run reports the error", p)
     # an override error cites --set
     tiny = write("tiny.toml", TINY)
-    p = run("check", tiny, "--set", "solver.labecop.c=-1", expect=1)
-    require("--set solver.labecop.c=-1: error: 'c' = -1" in p.stderr, "override error cites --set", p)
+    p = run("check", tiny, "--set", "solver.labecop.c=-2", expect=1)
+    require("--set solver.labecop.c=-2: error: 'c' = -2" in p.stderr, "override error cites --set", p)
     p = run("check", os.path.join(TMP, "missing.toml"), expect=1)
     require("missing.toml" in p.stderr, "missing file named", p)
 

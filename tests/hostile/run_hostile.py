@@ -10,7 +10,7 @@ blank lines and lines starting with '#' are skipped.
               `@name` is a file this driver generates at test time (GENERATED below:
               the inputs too large or too odd to commit).
   SUBCOMMAND  `check` or `run`, optionally followed by CLI arguments
-              (split as a shell would: `check --set solver.labecop.c=-1`).
+              (split as a shell would: `check --set solver.labecop.c=-2`).
   FIRST_LINE  matched exactly against the first line on stderr, after the
               absolute corpus folder (or the generated files' folder) is
               replaced with `<dir>`.

@@ -90,7 +90,7 @@ LBC_API int lbc_registry_get_param(int kind, size_t index, size_t param, lbc_par
    replaces its value. Names and values are checked when the set is used,
    against the scenario's, solver's or script engine's table, with the same
    rules and messages as TOML text; each problem cites the setter
-   ("lbc_params_set_real c: error: 'c' = -1.0 is outside [0, inf] in params
+   ("lbc_params_set_real c: error: 'c' = -2.0 is outside [-1, inf] in params
    of solver labecop"). A set may be used for any number of creations.
    Thread-safety: one thread at a time per set; a set that no thread changes
    may be used by several creations at once. */
