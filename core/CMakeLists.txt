@@ -19,3 +19,13 @@ target_compile_definitions(labecop_core PRIVATE
   LABECOP_VERSION_STRING="${PROJECT_VERSION}"
   LABECOP_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
   LABECOP_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+# LABECOP's kernels (docs/labecop.md §Kernels) are built for AVX2 and SSE2 and picked at run
+# time; without FMA contraction both paths give bit-identical results.
+set_source_files_properties(src/solvers/labecop_kernels.cpp PROPERTIES
+  COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+option(LABECOP_NATIVE "Build the library for this machine's CPU (-march=native); the binary is
+  then not portable and results may differ by rounding from a default build" OFF)
+if(LABECOP_NATIVE)
+  target_compile_options(labecop_core PRIVATE -march=native)
+endif()

@@ -1,9 +1,13 @@
 #include "labecop/solvers/labecop.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <set>
 
 #include "labecop/error.hpp"
+#include "labecop_kernels.hpp"
 #include "solver_info.hpp"
 
 namespace labecop {
@@ -19,15 +23,25 @@ void BeliefStats::reset(int num_actions) {
   ssum.assign(static_cast<std::size_t>(num_actions), 0.0);
   wtot = 0.0;
   nplus = 0;
+  underflowed.assign(static_cast<std::size_t>(num_actions), 0);
 }
 
 ActionChoice select_action(const BeliefStats& stats, double c, Rng& rng, std::vector<int>& ties) {
   const int num_actions = static_cast<int>(stats.wsum.size());
   ties.clear();
   // U = actions without weight; N+ = 0 makes every action unvisited.
-  for (int a = 0; a < num_actions; ++a)
-    if (stats.nplus == 0 || stats.wsum[static_cast<std::size_t>(a)] <= 0.0) ties.push_back(a);
+  const auto is_underflowed = [&](std::size_t a) {
+    return a < stats.underflowed.size() && stats.underflowed[a] != 0;
+  };
+  for (int a = 0; a < num_actions; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    if (stats.nplus == 0 || (stats.wsum[i] <= 0.0 && !is_underflowed(i))) ties.push_back(a);
+  }
   if (!ties.empty()) return {ties[rng.below(ties.size())], true};
+  // W̃(b, a) > 0 too small for a double: the bonus c·sqrt(ln N+ / W̃) is unbounded.
+  for (int a = 0; a < num_actions; ++a)
+    if (stats.wsum[static_cast<std::size_t>(a)] <= 0.0) ties.push_back(a);
+  if (!ties.empty()) return {ties[rng.below(ties.size())], false};
 
   const double log_n = std::log(static_cast<double>(stats.nplus));
   const double n_over_w = static_cast<double>(stats.nplus) / stats.wtot;
@@ -87,6 +101,7 @@ LabecopPlanner::LabecopPlanner(const Model& model, const LabecopOptions& options
   pred_std_scratch_.resize(obs_dim_);
   root_wsum_.assign(static_cast<std::size_t>(num_actions_), 0.0);
   root_ssum_.assign(static_cast<std::size_t>(num_actions_), 0.0);
+  root_count_.assign(static_cast<std::size_t>(num_actions_), 0);
   clear();
 }
 
@@ -94,25 +109,32 @@ void LabecopPlanner::clear() {
   num_nodes_ = 0;
   arena_.clear();
   episode_log_w0_.clear();
+  episode_end_.clear();
   std::fill(root_wsum_.begin(), root_wsum_.end(), 0.0);
   std::fill(root_ssum_.begin(), root_ssum_.end(), 0.0);
+  std::fill(root_count_.begin(), root_count_.end(), 0);
   root_wtot_ = 0.0;
   root_entries_ = root_ended_ = 0;
-  new_node(1);
+  new_node(1, -1, -1);
 }
 
-std::int32_t LabecopPlanner::new_node(std::uint32_t depth) {
+std::int32_t LabecopPlanner::new_node(std::uint32_t depth, std::int32_t parent_node,
+                                      int via_action) {
   if (num_nodes_ == nodes_.size()) nodes_.emplace_back();
   Node& n = nodes_[num_nodes_];
   n.depth = depth;
-  n.state.clear();
-  n.action.clear();
-  n.value.clear();
-  n.child_slot.clear();
-  n.episode.clear();
+  n.parent_node = parent_node;
+  n.via_action = via_action;
   n.child.assign(static_cast<std::size_t>(num_actions_), -1);
+  n.parent.clear();
+  n.state.clear();
+  n.count.clear();
+  n.ended.clear();
+  n.parent_value.clear();
   n.pred.clear();
   n.pred_ok.clear();
+  n.all_pred_ok = true;
+  n.table.clear();
   return static_cast<std::int32_t>(num_nodes_++);
 }
 
@@ -122,19 +144,65 @@ std::uint32_t LabecopPlanner::store_state(std::span<const double> s) {
   return id;
 }
 
-void LabecopPlanner::append_entry(Node& node, std::uint32_t state, std::uint16_t action,
-                                  double value, std::uint32_t child_slot, std::uint32_t episode,
-                                  int produced_by) {
-  node.state.push_back(state);
-  node.action.push_back(action);
-  node.value.push_back(value);
-  node.child_slot.push_back(child_slot);
-  node.episode.push_back(episode);
-  const std::size_t stride = 2 * obs_dim_ + 1;
+std::uint64_t LabecopPlanner::class_hash(std::uint32_t parent, std::span<const double> s) const {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL * (static_cast<std::uint64_t>(parent) + 1);
+  for (double x : s) {
+    h ^= std::bit_cast<std::uint64_t>(x);
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+  }
+  return h;
+}
+
+void LabecopPlanner::grow_table(Node& node) {
+  const std::size_t size = std::max<std::size_t>(8, 2 * node.table.size());
+  node.table.assign(size, 0);
+  const std::size_t mask = size - 1;
+  for (std::size_t k = 0; k < node.parent.size(); ++k) {
+    std::size_t i = class_hash(node.parent[k], stored_state(node.state[k])) & mask;
+    while (node.table[i] != 0) i = (i + 1) & mask;
+    node.table[i] = static_cast<std::uint32_t>(k + 1);
+  }
+}
+
+std::uint32_t LabecopPlanner::find_or_add_class(Node& node, std::uint32_t parent,
+                                                std::span<const double> s) {
+  if (!options_.merge_histories) return add_class(node, parent, s);
+  if (2 * (node.parent.size() + 1) > node.table.size()) grow_table(node);
+  const std::size_t mask = node.table.size() - 1;
+  // Same parent class and bit-identical state: the same weight in every belief.
+  for (std::size_t i = class_hash(parent, s) & mask;; i = (i + 1) & mask) {
+    if (node.table[i] == 0) {
+      const std::uint32_t k = add_class(node, parent, s);
+      node.table[i] = k + 1;
+      return k;
+    }
+    const std::uint32_t k = node.table[i] - 1;
+    if (node.parent[k] == parent &&
+        std::memcmp(stored_state(node.state[k]).data(), s.data(), dim_ * sizeof(double)) == 0)
+      return k;
+  }
+}
+
+std::uint32_t LabecopPlanner::add_class(Node& node, std::uint32_t parent,
+                                        std::span<const double> s) {
+  const auto k = static_cast<std::uint32_t>(node.parent.size());
+  const std::uint32_t id = store_state(s);
+  node.parent.push_back(parent);
+  node.state.push_back(id);
+  node.count.push_back(0.0);
+  node.ended.push_back(0.0);
+  node.parent_value.push_back(0.0);
+  cache_prediction(node, id);
+  return k;
+}
+
+void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
   const std::size_t at = node.pred.size();
-  node.pred.resize(at + stride, 0.0);
-  const bool ok = produced_by >= 0 && model_.is_observation_informative(produced_by) &&
-                  model_.predict_gaussian_observation(stored_state(state), produced_by,
+  node.pred.resize(at + 2 * obs_dim_ + 1, 0.0);
+  const int action = node.via_action;
+  const bool ok = model_.is_observation_informative(action) &&
+                  model_.predict_gaussian_observation(stored_state(state), action,
                                                       pred_mean_scratch_, pred_std_scratch_);
   if (ok) {
     double log_norm = 0.0;
@@ -151,11 +219,12 @@ void LabecopPlanner::append_entry(Node& node, std::uint32_t state, std::uint16_t
     node.pred[at + 2 * obs_dim_] = log_norm;
   }
   node.pred_ok.push_back(ok ? 1 : 0);
+  node.all_pred_ok = node.all_pred_ok && ok;
 }
 
-double LabecopPlanner::cached_log_density(const Node& node, std::size_t slot,
-                                          std::span<const double> o) const {
-  const double* p = node.pred.data() + slot * (2 * obs_dim_ + 1);
+double LabecopPlanner::class_log_density(const Node& node, std::size_t cls,
+                                         std::span<const double> o) const {
+  const double* p = node.pred.data() + cls * (2 * obs_dim_ + 1);
   double q = 0.0;
   for (std::size_t k = 0; k < obs_dim_; ++k) {
     const double z = (o[k] - p[k]) * p[obs_dim_ + k];
@@ -174,10 +243,16 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   const auto lw = belief.log_weights();
   const double top = *std::max_element(lw.begin(), lw.end());
   root_log_w0_.resize(lw.size());
-  for (std::size_t i = 0; i < lw.size(); ++i) root_log_w0_[i] = lw[i] - top;
+  root_states_.clear();
+  for (std::size_t i = 0; i < lw.size(); ++i) {
+    root_log_w0_[i] = lw[i] - top;
+    const auto s = belief.state(i);
+    root_states_.insert(root_states_.end(), s.begin(), s.end());
+  }
 
   steps_left_ = std::max(1, steps_left);
   depth_limit_ = std::min(options_.max_depth, steps_left_);
+  leaf_.set_max_depth(depth_limit_);  // rollouts end with the run, as in POMCP
   if (depth_.size() < static_cast<std::size_t>(depth_limit_) + 2)
     depth_.resize(static_cast<std::size_t>(depth_limit_) + 2);
   for (auto& d : depth_) d.stats.reset(num_actions_);
@@ -194,113 +269,104 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
 void LabecopPlanner::compute_stats(const Node& node, DepthScratch& at) {
   BeliefStats& st = at.stats;
   st.reset(num_actions_);
-  for (double lw : at.logw) st.shift = std::max(st.shift, lw);
-  std::size_t with_action = 0;
-  for (std::size_t i = 0; i < at.slots.size(); ++i) {
-    const std::uint32_t j = at.slots[i];
-    const double diff = at.logw[i] - st.shift;
-    // Below -746 exp is exactly 0 in double; skipping it avoids libm's slow
-    // underflow path without changing any sum.
-    const double w = diff < -746.0 ? 0.0 : std::exp(diff);
-    st.wtot += w;
-    const std::uint16_t a = node.action[j];
-    if (a == kNoAction) continue;
-    ++with_action;
-    st.wsum[a] += w;
-    st.ssum[a] += w * node.value[j];
+  st.shift = at.shift;
+  const std::size_t n = node.parent.size();
+  at.weight.resize(n);
+  const kernels::WeightTotals totals = kernels::exp_weights(
+      at.logw.data(), at.shift, node.count.data(),
+      options_.count_ended_in_nplus ? nullptr : node.ended.data(), n, at.weight.data());
+  st.wtot = totals.wtot;
+  st.nplus = static_cast<std::size_t>(totals.nplus);
+  // W(b, a) and Σ w·V of an action are sums over the classes of its child node.
+  for (std::size_t a = 0; a < node.child.size(); ++a) {
+    if (node.child[a] < 0) continue;
+    const Node& c = nodes_[static_cast<std::size_t>(node.child[a])];
+    kernels::action_sums(at.weight.data(), c.parent.data(), c.count.data(), c.parent_value.data(),
+                         c.parent.size(), st.wsum[a], st.ssum[a]);
+    if (st.wsum[a] > 0.0) continue;
+    // Every weight below e^-708 of the maximum, or every entry negligible?
+    for (const std::uint32_t p : c.parent)
+      if (at.logw[p] != kNegInf) {
+        st.underflowed[a] = 1;
+        break;
+      }
   }
-  st.nplus = options_.count_ended_in_nplus ? at.slots.size() : with_action;
 }
 
-void LabecopPlanner::extract_into(const Node& from, const DepthScratch& at, const Node& to,
-                                  int action, std::span<const double> o, DepthScratch& next) {
-  next.slots.clear();
-  next.logw.clear();
-  if (from.depth == 1) {
-    // Every root entry with this action is an entry of `to`, in the same order.
-    for (std::size_t k = 0; k < to.state.size(); ++k) {
-      next.slots.push_back(static_cast<std::uint32_t>(k));
-      next.logw.push_back(episode_log_w0_[to.episode[k]]);
-    }
-  } else {
-    for (std::size_t i = 0; i < at.slots.size(); ++i) {
-      const std::uint32_t j = at.slots[i];
-      if (from.action[j] != action) continue;
-      next.slots.push_back(from.child_slot[j]);
-      next.logw.push_back(at.logw[i]);
-    }
-  }
-  if (next.slots.empty()) return;
-  reweight(to, action, o, next);
-  drop_negligible(next);
-  if (options_.max_extracted > 0 && next.slots.size() > options_.max_extracted) subsample(next);
+void LabecopPlanner::extract_into(std::span<const double> from_logw, const Node& to, int action,
+                                  std::span<const double> o, DepthScratch& next) {
+  next.logw.resize(to.parent.size());
+  next.shift = reweight(from_logw, to, action, o, next);
+  if (!std::isinf(options_.trunc)) drop_negligible(next);
+  if (options_.max_extracted > 0) subsample(next);
 }
 
-void LabecopPlanner::reweight(const Node& to, int action, std::span<const double> o,
-                              DepthScratch& next) {
-  const std::size_t n = next.slots.size();
-  if (model_.is_observation_informative(action) && to.pred_ok[next.slots[0]]) {
-    // Cached predictions: no model call in the hot loop.
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t k = next.slots[i];
-      next.logw[i] +=
+double LabecopPlanner::reweight(std::span<const double> from_logw, const Node& to, int action,
+                                std::span<const double> o, DepthScratch& next) {
+  const std::size_t n = to.parent.size();
+  double* out = next.logw.data();
+  if (!model_.is_observation_informative(action))
+    return kernels::gather_add_logw(from_logw.data(), to.parent.data(), nullptr, n, out);
+  reweighted_ += n;
+  if (to.all_pred_ok)  // cached predictions: no model call in the hot loop
+    return kernels::gather_gaussian_logw(from_logw.data(), to.parent.data(), to.pred.data(),
+                                         obs_dim_, o.data(), n, out);
+  batch_logz_.resize(n);
+  if (to.pred_ok[0]) {
+    for (std::size_t k = 0; k < n; ++k)
+      batch_logz_[k] =
           to.pred_ok[k]
-              ? cached_log_density(to, k, o)
+              ? class_log_density(to, k, o)
               : checked_log_density(model_.obs_log_density(stored_state(to.state[k]), action, o),
                                     model_, action);
-    }
-    reweighted_ += n;
-  } else if (model_.is_observation_informative(action)) {
+  } else {
     batch_states_.resize(n * dim_);
-    batch_logz_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto s = stored_state(to.state[next.slots[i]]);
-      std::copy(s.begin(), s.end(), batch_states_.begin() + static_cast<std::ptrdiff_t>(i * dim_));
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto s = stored_state(to.state[k]);
+      std::copy(s.begin(), s.end(), batch_states_.begin() + static_cast<std::ptrdiff_t>(k * dim_));
     }
     model_.obs_log_density_batch(batch_states_, action, o, batch_logz_);
     check_log_densities(batch_logz_, model_, action);
-    for (std::size_t i = 0; i < n; ++i) next.logw[i] += batch_logz_[i];
-    reweighted_ += n;
   }
+  return kernels::gather_add_logw(from_logw.data(), to.parent.data(), batch_logz_.data(), n, out);
 }
 
 void LabecopPlanner::drop_negligible(DepthScratch& next) const {
-  const std::size_t n = next.slots.size();
-  // Entries with weight 0 leave the active list for the rest of this episode.
-  // The depth's maximum is needed here only for the optional truncation;
-  // compute_stats takes it anyway, so skip the extra pass when it is off.
-  double floor = kNegInf;
-  if (!std::isinf(options_.trunc)) {
-    double top = kNegInf;
-    for (double lw : next.logw) top = std::max(top, lw);
-    floor = top - options_.trunc;
-  }
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (next.logw[i] == kNegInf || next.logw[i] < floor) continue;
-    next.slots[kept] = next.slots[i];
-    next.logw[kept] = next.logw[i];
-    ++kept;
-  }
-  next.slots.resize(kept);
-  next.logw.resize(kept);
+  // Negligible classes get weight 0 (-inf) for the rest of this episode.
+  const double floor = next.shift - options_.trunc;
+  for (double& lw : next.logw)
+    if (lw < floor) lw = kNegInf;
 }
 
 void LabecopPlanner::subsample(DepthScratch& next) {
-  // Stratified subsample; each kept entry stands for kept / m entries.
-  const std::size_t kept = next.slots.size();
+  active_.clear();
+  for (std::size_t k = 0; k < next.logw.size(); ++k)
+    if (next.logw[k] != kNegInf) active_.push_back(static_cast<std::uint32_t>(k));
+  const std::size_t kept = active_.size();
   const std::size_t m = options_.max_extracted;
+  if (kept <= m) return;
+  // Stratified subsample of the classes with weight; each kept one stands for kept / m.
   const double stride = static_cast<double>(kept) / static_cast<double>(m);
   const double offset = rng_.uniform() * stride;
   const double boost = std::log(stride);
-  for (std::size_t i = 0; i < m; ++i) {
-    const auto src =
-        std::min(kept - 1, static_cast<std::size_t>(offset + stride * static_cast<double>(i)));
-    next.slots[i] = next.slots[src];
-    next.logw[i] = next.logw[src] + boost;
+  double top = kNegInf;
+  std::size_t picked = 0;
+  for (std::size_t j = 0; j < kept; ++j) {
+    const std::size_t src =
+        picked < m
+            ? std::min(kept - 1,
+                       static_cast<std::size_t>(offset + stride * static_cast<double>(picked)))
+            : kept;
+    double& lw = next.logw[active_[j]];
+    if (j == src) {
+      lw += boost;
+      top = std::max(top, lw);
+      ++picked;
+    } else {
+      lw = kNegInf;
+    }
   }
-  next.slots.resize(m);
-  next.logw.resize(m);
+  next.shift = top;
 }
 
 void LabecopPlanner::sample_episode() {
@@ -320,7 +386,7 @@ void LabecopPlanner::sample_episode() {
   const int length = static_cast<int>(episode_actions_.size());
   if (length >= steps_left_) leaf = Leaf::end_of_run;  // the run really ends there
   back_up(length, leaf_value(leaf, length));
-  insert_episode(length, log_w0);
+  insert_episode(length, static_cast<std::uint32_t>(particle));
 }
 
 LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
@@ -343,7 +409,7 @@ LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
     if (choice.unvisited) return Leaf::heuristic;
     const std::int32_t child =
         nodes_[static_cast<std::size_t>(node)].child[static_cast<std::size_t>(choice.action)];
-    extract_into(nodes_[static_cast<std::size_t>(node)], at,
+    extract_into(d == 1 ? root_logw() : std::span<const double>(at.logw),
                  nodes_[static_cast<std::size_t>(child)], choice.action, obs_,
                  depth_[static_cast<std::size_t>(d)]);
     node = child;
@@ -358,6 +424,9 @@ void LabecopPlanner::load_root_stats(BeliefStats& stats) const {
   stats.ssum = root_ssum_;
   stats.wtot = root_wtot_;
   stats.nplus = options_.count_ended_in_nplus ? root_entries_ : root_entries_ - root_ended_;
+  stats.underflowed.resize(root_count_.size());
+  for (std::size_t a = 0; a < root_count_.size(); ++a)
+    stats.underflowed[a] = root_wsum_[a] <= 0.0 && root_count_[a] > 0 ? 1 : 0;
 }
 
 StepResult LabecopPlanner::step_episode(int action, double& self_logw) {
@@ -400,39 +469,38 @@ double LabecopPlanner::leaf_value(Leaf leaf, int length) {
   return leaf_(s_last, episode_actions_.back(), length + 1, rng_);
 }
 
-void LabecopPlanner::insert_episode(int length, double log_w0) {
-  const auto episode = static_cast<std::uint32_t>(episode_log_w0_.size());
-  episode_log_w0_.push_back(log_w0);
+void LabecopPlanner::insert_episode(int length, std::uint32_t particle) {
+  episode_log_w0_.push_back(root_log_w0_[particle]);
   std::int32_t node = 0;
+  std::uint32_t cls = particle;  // the root's classes are the particles
   for (int d = 1; d <= length; ++d) {
     const DepthScratch& at = depth_[static_cast<std::size_t>(d - 1)];
     const auto a = static_cast<std::size_t>(at.action);
     if (nodes_[static_cast<std::size_t>(node)].child[a] < 0) {
-      const std::int32_t created = new_node(static_cast<std::uint32_t>(d + 1));
+      const std::int32_t created = new_node(static_cast<std::uint32_t>(d + 1), node, at.action);
       nodes_[static_cast<std::size_t>(node)].child[a] = created;
     }
     const std::int32_t child = nodes_[static_cast<std::size_t>(node)].child[a];
-    const auto slot =
-        static_cast<std::uint32_t>(nodes_[static_cast<std::size_t>(child)].state.size());
-    const std::uint32_t id =
-        store_state({episode_states_.data() + static_cast<std::size_t>(d - 1) * dim_, dim_});
-    const int produced_by = d == 1 ? -1 : depth_[static_cast<std::size_t>(d - 2)].action;
-    append_entry(nodes_[static_cast<std::size_t>(node)], id, static_cast<std::uint16_t>(a),
-                 at.value, slot, episode, produced_by);
+    Node& c = nodes_[static_cast<std::size_t>(child)];
+    cls = find_or_add_class(c, cls,
+                            {episode_states_.data() + static_cast<std::size_t>(d) * dim_, dim_});
+    c.count[cls] += 1.0;
+    c.parent_value[cls] += at.value;
     node = child;
   }
-  const std::uint32_t id =
-      store_state({episode_states_.data() + static_cast<std::size_t>(length) * dim_, dim_});
-  append_entry(nodes_[static_cast<std::size_t>(node)], id, kNoAction, 0.0, 0, episode,
-               length == 0 ? -1 : depth_[static_cast<std::size_t>(length - 1)].action);
-  if (length == 0) ++root_ended_;
+  if (length > 0)
+    nodes_[static_cast<std::size_t>(node)].ended[cls] += 1.0;
+  else
+    ++root_ended_;
+  episode_end_.push_back({static_cast<std::uint32_t>(node), cls});
   ++root_entries_;
-  const double w0 = std::exp(log_w0);
+  const double w0 = std::exp(root_log_w0_[particle]);
   root_wtot_ += w0;
   if (length > 0) {
     const auto a = static_cast<std::size_t>(depth_[0].action);
     root_wsum_[a] += w0;
     root_ssum_[a] += w0 * depth_[0].value;
+    ++root_count_[a];
   }
 }
 
@@ -472,80 +540,122 @@ double LabecopPlanner::root_q(int action) const {
   return root_wsum_[i] > 0.0 ? root_ssum_[i] / root_wsum_[i] : std::nan("");
 }
 
+std::size_t LabecopPlanner::num_classes() const {
+  std::size_t n = 0;
+  for (std::size_t u = 1; u < num_nodes_; ++u) n += nodes_[u].parent.size();
+  return n;
+}
+
 std::string LabecopPlanner::check_invariants() const {
-  if (nodes_[0].state.size() != episode_log_w0_.size())
-    return "the root does not hold one entry per episode";
-  for (std::size_t u = 0; u < num_nodes_; ++u) {
+  if (episode_end_.size() != episode_log_w0_.size())
+    return "the store does not hold one end record per episode";
+  // Episodes through each class: those ending there plus those of its child classes.
+  std::vector<std::vector<double>> through(num_nodes_);
+  through[0].assign(root_log_w0_.size(), 0.0);
+  for (std::size_t u = 1; u < num_nodes_; ++u) through[u].assign(nodes_[u].parent.size(), 0.0);
+  double ended = static_cast<double>(root_ended_);
+  for (std::size_t u = 1; u < num_nodes_; ++u) {
     const Node& n = nodes_[u];
-    std::vector<std::size_t> per_action(static_cast<std::size_t>(num_actions_), 0);
-    for (std::size_t j = 0; j < n.state.size(); ++j) {
-      if (j > 0 && n.episode[j] <= n.episode[j - 1])
-        return "node " + std::to_string(u) + ": entries are not in episode order";
-      if (n.action[j] == kNoAction) continue;
-      const std::int32_t c = n.child[n.action[j]];
-      if (c < 0) return "node " + std::to_string(u) + ": entry with an action has no child";
-      const Node& child = nodes_[static_cast<std::size_t>(c)];
-      if (child.depth != n.depth + 1) return "child depth is not parent depth + 1";
-      const std::uint32_t k = n.child_slot[j];
-      if (k != per_action[n.action[j]]++)
-        return "node " + std::to_string(u) + ": child slots are not consecutive";
-      if (k >= child.state.size() || child.episode[k] != n.episode[j])
-        return "node " + std::to_string(u) + ": child slot belongs to another episode";
-      if (child.state[k] != n.state[j] + 1)  // an episode's states are stored consecutively
-        return "node " + std::to_string(u) + ": child state is not the episode's next state";
-    }
-    for (int a = 0; a < num_actions_; ++a) {
-      const std::int32_t c = n.child[static_cast<std::size_t>(a)];
-      const std::size_t expected = per_action[static_cast<std::size_t>(a)];
-      const std::size_t actual = c < 0 ? 0 : nodes_[static_cast<std::size_t>(c)].state.size();
-      if (expected != actual)
-        return "node " + std::to_string(u) + ": child entries do not match the parent's";
+    const std::string where = "node " + std::to_string(u);
+    if (n.parent_node < 0 || static_cast<std::size_t>(n.parent_node) >= num_nodes_)
+      return where + ": no parent node";
+    const Node& p = nodes_[static_cast<std::size_t>(n.parent_node)];
+    if (p.child[static_cast<std::size_t>(n.via_action)] != static_cast<std::int32_t>(u))
+      return where + ": not the child of its parent for its action";
+    if (n.depth != p.depth + 1) return where + ": depth is not the parent's depth + 1";
+    std::set<std::pair<std::uint32_t, std::vector<std::uint64_t>>> keys;
+    for (std::size_t k = 0; k < n.parent.size(); ++k) {
+      if (n.parent[k] >= through[static_cast<std::size_t>(n.parent_node)].size())
+        return where + ": class with a parent class that does not exist";
+      if (!(n.count[k] >= 1.0) || n.ended[k] > n.count[k])
+        return where + ": class with no episode or more ended episodes than episodes";
+      through[static_cast<std::size_t>(n.parent_node)][n.parent[k]] += n.count[k];
+      ended += n.ended[k];
+      std::vector<std::uint64_t> bits;
+      for (double x : stored_state(n.state[k])) bits.push_back(std::bit_cast<std::uint64_t>(x));
+      if (!keys.emplace(n.parent[k], bits).second && options_.merge_histories)
+        return where + ": two classes with the same parent class and state";
     }
   }
+  for (std::size_t u = 1; u < num_nodes_; ++u)
+    for (std::size_t k = 0; k < nodes_[u].parent.size(); ++k)
+      if (through[u][k] + nodes_[u].ended[k] != nodes_[u].count[k])
+        return "node " + std::to_string(u) + ": class count is not its ended + children's";
+  double from_root = static_cast<double>(root_ended_);
+  for (double c : through[0]) from_root += c;
+  if (from_root != static_cast<double>(episode_log_w0_.size()) ||
+      ended != static_cast<double>(episode_log_w0_.size()))
+    return "the root's children do not hold every episode once";
   return {};
 }
 
-std::vector<std::pair<std::uint32_t, double>> LabecopPlanner::extract(
-    std::span<const int> actions, std::span<const double> observations) {
+std::size_t LabecopPlanner::walk_prefix(std::span<const int> actions,
+                                        std::span<const double> observations) {
   if (depth_.size() < actions.size() + 2) depth_.resize(actions.size() + 2);
   std::size_t node = 0;
   for (std::size_t i = 0; i < actions.size(); ++i) {
     const std::int32_t child = nodes_[node].child[static_cast<std::size_t>(actions[i])];
-    if (child < 0) return {};
-    extract_into(nodes_[node], depth_[i], nodes_[static_cast<std::size_t>(child)], actions[i],
+    if (child < 0) return kNoNode;
+    extract_into(i == 0 ? root_logw() : std::span<const double>(depth_[i].logw),
+                 nodes_[static_cast<std::size_t>(child)], actions[i],
                  observations.subspan(i * obs_dim_, obs_dim_), depth_[i + 1]);
     node = static_cast<std::size_t>(child);
   }
+  return node;
+}
+
+std::vector<std::pair<std::uint32_t, double>> LabecopPlanner::extract(
+    std::span<const int> actions, std::span<const double> observations) {
   std::vector<std::pair<std::uint32_t, double>> out;
+  const std::size_t node = walk_prefix(actions, observations);
+  if (node == kNoNode) return out;
   const DepthScratch& last = depth_[actions.size()];
-  if (actions.empty()) {
-    for (std::size_t k = 0; k < nodes_[0].state.size(); ++k)
-      out.emplace_back(nodes_[0].episode[k], episode_log_w0_[nodes_[0].episode[k]]);
-    return out;
+  for (std::uint32_t e = 0; e < episode_end_.size(); ++e) {
+    if (actions.empty()) {
+      out.emplace_back(e, episode_log_w0_[e]);
+      continue;
+    }
+    // The episode's class at the prefix's depth, if the episode reaches it.
+    std::size_t u = episode_end_[e].node;
+    std::uint32_t k = episode_end_[e].cls;
+    while (nodes_[u].depth > nodes_[node].depth) {
+      k = nodes_[u].parent[k];
+      u = static_cast<std::size_t>(nodes_[u].parent_node);
+    }
+    if (u == node && last.logw[k] != kNegInf) out.emplace_back(e, last.logw[k]);
   }
-  for (std::size_t i = 0; i < last.slots.size(); ++i)
-    out.emplace_back(nodes_[node].episode[last.slots[i]], last.logw[i]);
   return out;
+}
+
+BeliefStats LabecopPlanner::belief_stats(std::span<const int> actions,
+                                         std::span<const double> observations) {
+  const std::size_t node = walk_prefix(actions, observations);
+  if (node == kNoNode) return {};
+  DepthScratch& last = depth_[actions.size()];
+  if (actions.empty())
+    load_root_stats(last.stats);
+  else
+    compute_stats(nodes_[node], last);
+  return last.stats;
 }
 
 void LabecopPlanner::stored_episode(std::uint32_t episode, std::vector<double>& states,
                                     std::vector<int>& actions) const {
   states.clear();
   actions.clear();
-  const Node* n = &nodes_[0];
-  auto it = std::lower_bound(n->episode.begin(), n->episode.end(), episode);
-  if (it == n->episode.end() || *it != episode)
+  if (episode >= episode_end_.size())
     throw Error(ErrorCode::not_found, "no stored episode " + std::to_string(episode));
-  auto j = static_cast<std::size_t>(it - n->episode.begin());
-  for (;;) {
-    const auto s = stored_state(n->state[j]);
-    states.insert(states.end(), s.begin(), s.end());
-    if (n->action[j] == kNoAction) return;
-    actions.push_back(n->action[j]);
-    const std::uint32_t k = n->child_slot[j];
-    n = &nodes_[static_cast<std::size_t>(n->child[n->action[j]])];
-    j = k;
+  // Walk up from the class the episode ends in, then reverse.
+  std::size_t u = episode_end_[episode].node;
+  std::uint32_t k = episode_end_[episode].cls;
+  for (; u != 0; u = static_cast<std::size_t>(nodes_[u].parent_node)) {
+    const auto s = stored_state(nodes_[u].state[k]);
+    states.insert(states.begin(), s.begin(), s.end());
+    actions.insert(actions.begin(), nodes_[u].via_action);
+    k = nodes_[u].parent[k];
   }
+  const auto s0 = root_states_.begin() + static_cast<std::ptrdiff_t>(k * dim_);
+  states.insert(states.begin(), s0, s0 + static_cast<std::ptrdiff_t>(dim_));
 }
 
 namespace {
@@ -569,7 +679,10 @@ const ParamBinder<LabecopOptions>& labecop_params() {
           .integer(&LabecopOptions::max_extracted, "max_extracted",
                    "keep a stratified subsample of at most this many entries per depth (0: all)", 0)
           .boolean(&LabecopOptions::belief_leaf, "belief_leaf",
-                   "use the model's belief-level leaf estimate when it has one (e.g. passage)");
+                   "use the model's belief-level leaf estimate when it has one (e.g. passage)")
+          .boolean(&LabecopOptions::merge_histories, "merge_histories",
+                   "one class for the episodes with identical histories (exact up to rounding; "
+                   "false: one entry per episode)");
   return binder;
 }
 

@@ -33,6 +33,8 @@ struct LabecopOptions {
   double trunc = std::numeric_limits<double>::infinity();  // relative log-weight truncation
   std::size_t max_extracted = 0;                           // 0: unlimited
   bool belief_leaf = true;  // use the model's belief-level leaf when it has one
+  // One class per set of episodes with identical histories (docs/labecop.md §Classes).
+  bool merge_histories = true;
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -42,6 +44,9 @@ struct BeliefStats {
   std::vector<double> ssum;  // Σ w · V(h_(d)) over entries with action a
   double wtot = 0.0;         // W(b), including entries that end here
   std::size_t nplus = 0;     // N+
+  // 1 for an action whose entries all have weights below e^-708 relative to the maximum:
+  // W(b, a) is 0 in double but W̃(b, a) > 0, so the action is visited, with an infinite bonus.
+  std::vector<std::uint8_t> underflowed;
   void reset(int num_actions);
 };
 
@@ -51,6 +56,7 @@ struct ActionChoice {
 };
 
 // LABECOP's Algorithm 3, the modified UCB1 (docs/solvers.md §LABECOP.4). `ties` is scratch.
+// Actions without weight are unvisited; underflowed ones come first among the visited.
 ActionChoice select_action(const BeliefStats& stats, double c, Rng& rng, std::vector<int>& ties);
 
 // Q̂⁺ maximum of LABECOP's Bellman-max backup (docs/solvers.md §LABECOP.5): folds the new episode's
@@ -76,6 +82,8 @@ class LabecopPlanner final : public Planner {
   void sample_episode();
   std::size_t num_episodes() const { return episode_log_w0_.size(); }
   std::size_t num_nodes() const { return num_nodes_; }
+  // Classes stored over all nodes below the root (= entries below the root without merging).
+  std::size_t num_classes() const;
   // Empty if the trie invariants of docs/solvers.md §LABECOP.2 hold, else what is broken.
   std::string check_invariants() const;
   // Log-weights of the belief at the end of the action/observation sequence
@@ -83,6 +91,8 @@ class LabecopPlanner final : public Planner {
   // pairs of the entries with positive weight, in episode order.
   std::vector<std::pair<std::uint32_t, double>> extract(std::span<const int> actions,
                                                         std::span<const double> observations);
+  // The statistics of that belief (as the planner's action choice sees them).
+  BeliefStats belief_stats(std::span<const int> actions, std::span<const double> observations);
   // A stored episode as (states row-major, actions): for brute-force checks.
   void stored_episode(std::uint32_t episode, std::vector<double>& states,
                       std::vector<int>& actions) const;
@@ -92,44 +102,59 @@ class LabecopPlanner final : public Planner {
   double root_weight(int action) const { return root_wsum_[static_cast<std::size_t>(action)]; }
 
  private:
+  // A trie node (docs/labecop.md §Classes). Its entries are grouped into classes:
+  // the episodes that came from the same class of the parent node and have
+  // bit-identical states here, so they carry the same weight in every belief the
+  // node is part of. Without merging, each episode is a class of its own.
   struct Node {
     std::uint32_t depth = 0;
-    std::vector<std::uint32_t> state;       // StateId of each entry
-    std::vector<std::uint16_t> action;      // h_(d).a, or kNoAction
-    std::vector<double> value;              // frozen V(h_(d))
-    std::vector<std::uint32_t> child_slot;  // index of the same episode in child[action]
-    std::vector<std::uint32_t> episode;
+    std::int32_t parent_node = -1;
+    int via_action = -1;              // the action from the parent node
     std::vector<std::int32_t> child;  // node index per action, -1 if absent
-    // Cached Gaussian observation prediction of each entry's state under the
-    // action that produced it (docs/solvers.md §LABECOP.9), stored per entry so that
-    // extraction reads it sequentially: obs_dim means, obs_dim 1/std, and
-    // -Σ ln std - d/2·ln 2π.
+    // Per class, in creation order:
+    std::vector<std::uint32_t> parent;  // class in the parent node (at depth 2: root particle)
+    std::vector<std::uint32_t> state;   // StateId in the arena
+    std::vector<double> count;          // episodes in the class
+    std::vector<double> ended;          // of them, episodes that end here
+    std::vector<double> parent_value;   // Σ V(h_(depth-1)) of the class's episodes
+    // Cached Gaussian observation prediction of the class's state under via_action
+    // (docs/solvers.md §LABECOP.9): obs_dim means, obs_dim 1/std, -Σ ln std - d/2·ln 2π.
     std::vector<double> pred;
     std::vector<std::uint8_t> pred_ok;
+    bool all_pred_ok = true;
+    std::vector<std::uint32_t> table;  // open-addressing hash: class index + 1, 0 = empty
   };
-  // The new episode's record at one depth, reused between episodes.
+  // The new episode's record at one depth, reused between episodes; buffers only grow.
   struct DepthScratch {
-    std::vector<std::uint32_t> slots;  // active entries of the current node
-    std::vector<double> logw;
+    std::vector<double> logw;    // per class of the current node, -inf once negligible
+    std::vector<double> weight;  // exp(logw - shift)
     BeliefStats stats;
+    double shift = 0.0;  // max of logw
     double self_logw = 0.0;
-    std::uint32_t state = 0;  // the new episode's state, in the episode buffer
     int action = 0;
     double reward = 0.0;
     double value = 0.0;
   };
+  struct EpisodeEnd {
+    std::uint32_t node = 0, cls = 0;  // the class the episode ends in (node 0: the particle)
+  };
   enum class Leaf { terminal, heuristic, end_of_run };
+  static constexpr std::size_t kNoNode = static_cast<std::size_t>(-1);
 
   void clear();
-  std::int32_t new_node(std::uint32_t depth);
+  std::int32_t new_node(std::uint32_t depth, std::int32_t parent_node, int via_action);
   void compute_stats(const Node& node, DepthScratch& at);
-  // The belief at the next depth: the entries of `at` that took `action`,
-  // re-weighted by the observation o, negligible ones dropped, subsampled.
-  void extract_into(const Node& from, const DepthScratch& at, const Node& to, int action,
+  // The belief at the node `to` below `from_logw` (the log-weights of the parent's
+  // classes) after `action` and observation o; negligible classes set to -inf.
+  void extract_into(std::span<const double> from_logw, const Node& to, int action,
                     std::span<const double> o, DepthScratch& next);
-  void reweight(const Node& to, int action, std::span<const double> o, DepthScratch& next);
-  void drop_negligible(DepthScratch& next) const;  // weight 0, or below the truncation
-  void subsample(DepthScratch& next);              // to options_.max_extracted entries
+  double reweight(std::span<const double> from_logw, const Node& to, int action,
+                  std::span<const double> o, DepthScratch& next);
+  void drop_negligible(DepthScratch& next) const;  // below the truncation
+  void subsample(DepthScratch& next);              // to options_.max_extracted classes
+  std::span<const double> root_logw() const { return root_log_w0_; }
+  // Extracts along the prefix into depth_; the node reached, or kNoNode.
+  std::size_t walk_prefix(std::span<const int> actions, std::span<const double> observations);
   // One episode: descend() selects and steps down to its leaf, filling
   // depth_ and the episode buffers; back_up() turns the leaf value into the
   // frozen values V(h_(d)) that insert_episode() stores.
@@ -138,11 +163,14 @@ class LabecopPlanner final : public Planner {
   StepResult step_episode(int action, double& self_logw);
   void back_up(int length, double leaf);
   double leaf_value(Leaf leaf, int length);
-  void insert_episode(int length, double log_w0);
+  void insert_episode(int length, std::uint32_t particle);
+  std::uint32_t find_or_add_class(Node& node, std::uint32_t parent, std::span<const double> s);
+  std::uint32_t add_class(Node& node, std::uint32_t parent, std::span<const double> s);
+  void grow_table(Node& node);
+  std::uint64_t class_hash(std::uint32_t parent, std::span<const double> s) const;
   std::uint32_t store_state(std::span<const double> s);
-  void append_entry(Node& node, std::uint32_t state, std::uint16_t action, double value,
-                    std::uint32_t child_slot, std::uint32_t episode, int produced_by);
-  double cached_log_density(const Node& node, std::size_t slot, std::span<const double> o) const;
+  void cache_prediction(Node& node, std::uint32_t state);
+  double class_log_density(const Node& node, std::size_t cls, std::span<const double> o) const;
   std::span<const double> stored_state(std::uint32_t id) const {
     return {arena_.data() + static_cast<std::size_t>(id) * dim_, dim_};
   }
@@ -167,6 +195,9 @@ class LabecopPlanner final : public Planner {
   std::vector<double> pred_mean_scratch_, pred_std_scratch_;
   std::vector<double> episode_log_w0_;
   std::vector<double> root_wsum_, root_ssum_;
+  std::vector<std::size_t> root_count_;  // root entries per action
+  std::vector<double> root_states_;      // the belief's particles, for stored_episode
+  std::vector<EpisodeEnd> episode_end_;
   double root_wtot_ = 0.0;
   std::size_t root_entries_ = 0, root_ended_ = 0;
 
@@ -176,6 +207,7 @@ class LabecopPlanner final : public Planner {
   std::vector<double> episode_obs_;     // o_1 .. o_L
   std::vector<int> episode_actions_;
   std::vector<double> batch_states_, batch_logz_;
+  std::vector<std::uint32_t> active_;  // scratch of subsample()
   std::vector<int> ties_;
   std::vector<double> next_state_, obs_;
   std::uint64_t reweighted_ = 0;

@@ -1,0 +1,152 @@
+// The body of LABECOP's kernels (labecop_kernels.hpp), included once per
+// instruction set by labecop_kernels.cpp with LBC_NS (namespace) and LBC_ATTR
+// (the target attribute) defined. Four-lane vectors of the compiler's vector
+// extension: AVX2 maps one to a register, SSE2 to two.
+namespace LBC_NS {
+
+typedef double v4d __attribute__((vector_size(32)));
+typedef long long v4i __attribute__((vector_size(32)));
+
+constexpr double kNegInfinity = -std::numeric_limits<double>::infinity();
+
+LBC_ATTR inline v4d splat(double x) { return v4d{x, x, x, x}; }
+LBC_ATTR inline v4d load(const double* p) {
+  v4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+// The first `len` lanes from p, the others `pad`.
+LBC_ATTR inline v4d load_partial(const double* p, std::size_t len, double pad) {
+  double lanes[4] = {pad, pad, pad, pad};
+  for (std::size_t l = 0; l < len; ++l) lanes[l] = p[l];
+  return load(lanes);
+}
+LBC_ATTR inline void store_partial(double* p, v4d v, std::size_t len) {
+  if (len == 4) {
+    std::memcpy(p, &v, sizeof v);
+    return;
+  }
+  for (std::size_t l = 0; l < len; ++l) p[l] = v[l];
+}
+LBC_ATTR inline v4d gather(const double* base, const std::uint32_t* index, std::size_t len,
+                           double pad) {
+  double lanes[4] = {pad, pad, pad, pad};
+  for (std::size_t l = 0; l < len; ++l) lanes[l] = base[index[l]];
+  return load(lanes);
+}
+LBC_ATTR inline v4d select(v4i mask, v4d a, v4d b) {
+  return (v4d)((mask & (v4i)a) | (~mask & (v4i)b));
+}
+LBC_ATTR inline v4d vmax(v4d a, v4d b) { return select((v4i)(a > b), a, b); }
+LBC_ATTR inline double hmax(v4d v) { return std::max(std::max(v[0], v[1]), std::max(v[2], v[3])); }
+LBC_ATTR inline double hsum(v4d v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+
+// exp by range reduction x = n ln 2 + r, |r| <= ln 2 / 2, and the Taylor
+// polynomial of degree 13 (truncation error < 1e-17), then 2^n from the
+// exponent bits. n = round(x / ln 2) comes from the bits of x / ln 2 + 1.5·2^52.
+LBC_ATTR inline v4d vexp(v4d x) {
+  constexpr double kLog2e = 1.4426950408889634074;
+  constexpr double kLn2Hi = 6.93145751953125e-1;  // ln 2 in 22 bits: n · kLn2Hi is exact
+  constexpr double kLn2Lo = 1.42860682030941723212e-6;
+  constexpr double kShifter = 6755399441055744.0;  // 1.5 · 2^52
+  const v4i below = (v4i)(x < kExpFloor);          // -inf too
+  x = select(below, splat(kExpFloor), x);
+  const v4d t = x * kLog2e + kShifter;
+  const v4d n = t - kShifter;
+  const v4d r = (x - n * kLn2Hi) - n * kLn2Lo;
+  v4d p = splat(1.0 / 6227020800.0);
+  p = p * r + 1.0 / 479001600.0;
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const v4i exponent = ((v4i)t - (v4i)splat(kShifter) + 1023) << 52;
+  return select(below, splat(0.0), p * (v4d)exponent);
+}
+
+LBC_ATTR double gather_gaussian_logw(const double* parent_logw, const std::uint32_t* parent,
+                                     const double* pred, std::size_t obs_dim, const double* o,
+                                     std::size_t n, double* out) {
+  const std::size_t stride = 2 * obs_dim + 1;
+  v4d top = splat(kNegInfinity);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const double* p = pred + i * stride;
+    double norm[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t l = 0; l < len; ++l) norm[l] = p[l * stride + 2 * obs_dim];
+    v4d q = splat(0.0);
+    for (std::size_t k = 0; k < obs_dim; ++k) {
+      double mean[4] = {0.0, 0.0, 0.0, 0.0}, inv_sd[4] = {0.0, 0.0, 0.0, 0.0};
+      for (std::size_t l = 0; l < len; ++l) {
+        mean[l] = p[l * stride + k];
+        inv_sd[l] = p[l * stride + obs_dim + k];
+      }
+      const v4d z = (o[k] - load(mean)) * load(inv_sd);
+      q = q + z * z;
+    }
+    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (load(norm) - 0.5 * q);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, len);
+  }
+  return hmax(top);
+}
+
+LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* parent,
+                                const double* log_z, std::size_t n, double* out) {
+  v4d top = splat(kNegInfinity);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    v4d lw = gather(parent_logw, parent + i, len, kNegInfinity);
+    if (log_z) lw = lw + load_partial(log_z + i, len, 0.0);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, len);
+  }
+  return hmax(top);
+}
+
+LBC_ATTR WeightTotals exp_weights(const double* logw, double shift, const double* count,
+                                  const double* ended, std::size_t n, double* w) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  v4d wtot = splat(0.0), nplus = splat(0.0);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const v4d lw = load_partial(logw + i, len, kNegInfinity);
+    const v4d c = load_partial(count + i, len, 0.0);
+    const v4d wi = vexp(lw - s);
+    wtot = wtot + wi * c;
+    const v4d counted = ended ? c - load_partial(ended + i, len, 0.0) : c;
+    nplus = nplus + select((v4i)(lw > kNegInfinity), counted, splat(0.0));
+    store_partial(w + i, wi, len);
+  }
+  return {hsum(wtot), hsum(nplus)};
+}
+
+LBC_ATTR void action_sums(const double* w, const std::uint32_t* parent, const double* count,
+                          const double* value_sum, std::size_t n, double& wsum, double& ssum) {
+  v4d ws = splat(0.0), ss = splat(0.0);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const v4d wp = gather(w, parent + i, len, 0.0);
+    ws = ws + wp * load_partial(count + i, len, 0.0);
+    ss = ss + wp * load_partial(value_sum + i, len, 0.0);
+  }
+  wsum = hsum(ws);
+  ssum = hsum(ss);
+}
+
+LBC_ATTR void exp_no_denormal(const double* x, std::size_t n, double* out) {
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    store_partial(out + i, vexp(load_partial(x + i, len, kNegInfinity)), len);
+  }
+}
+
+}  // namespace LBC_NS
