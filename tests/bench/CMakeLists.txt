@@ -14,3 +14,6 @@ foreach(bench_source ${LABECOP_BENCHES})
 endforeach()
 # The host-model benchmark plans through the C ABI with the test suite's C model.
 target_link_libraries(bench_callback_model PRIVATE labecop_light_dark_callbacks)
+# bench_labecop measures the planner against a copy of its previous version.
+target_sources(bench_labecop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/legacy/legacy_labecop.cpp)
+target_include_directories(bench_labecop PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,51 +1,100 @@
-// LABECOP episodes/s and re-weighted episode-steps/s on LightDark1D with a
-// store that already holds N episodes (1k, 10k, 100k).
+// LABECOP episodes/s and ns per re-weighted entry with a store that already
+// holds N episodes (1k, 10k, 100k), on LightDark1D, Passage and 4DOF-Factory:
+// the library's planner with history merging on and off, and the planner as it
+// was before the merging and the vectorised kernels (a bench-only copy in
+// legacy/, docs/labecop.md §Cost), so old and new are compared in one run.
+//
+// Filter with --benchmark_filter, e.g. 'LightDark1D/new' or '/1000/'; the old
+// planner at 100k stored takes minutes to fill its store.
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <string>
+
+#include "factory_4dof/factory_4dof.hpp"
 #include "labecop/solvers/labecop.hpp"
+#include "legacy/legacy_labecop.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
+#include "passage/passage.hpp"
 
 using namespace labecop;
 
 namespace {
+
+struct Scenario {
+  std::string name;
+  std::unique_ptr<Model> model;
+  double c;  // the UCB constant of the scenario's TOML file
+};
 
 ParticleBelief initial_belief(const Model& model) {
   Rng rng(1);
   return SirFilter(model, {1000, 10.0}).initial_belief(rng);
 }
 
-struct Fixture {
-  LightDark1D model;
-  ParticleBelief belief;
-  LabecopPlanner planner;
-  explicit Fixture(std::size_t stored)
-      : belief(initial_belief(model)), planner(model, LabecopOptions{20.0}, 7) {
-    planner.begin(belief, 100);
-    for (std::size_t i = 0; i < stored; ++i) planner.sample_episode();
-  }
-};
-
-void BM_LabecopEpisodes(benchmark::State& state) {
+template <class PlannerT, class OptionsT>
+void run(benchmark::State& state, const Model& model, const OptionsT& options) {
   const auto stored = static_cast<std::size_t>(state.range(0));
-  Fixture f(stored);
-  const std::uint64_t before = f.planner.reweighted_entries();
+  const ParticleBelief belief = initial_belief(model);
+  PlannerT planner(model, options, 7);
+  planner.begin(belief, model.max_steps());
+  for (std::size_t i = 0; i < stored; ++i) planner.sample_episode();
+  const std::uint64_t before = planner.reweighted_entries();
   std::int64_t episodes = 0;
   for (auto _ : state) {
-    f.planner.sample_episode();
+    planner.sample_episode();
     ++episodes;
   }
+  const auto entries = static_cast<double>(planner.reweighted_entries() - before);
   state.counters["episodes/s"] =
       benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
-  state.counters["reweighted/s"] = benchmark::Counter(
-      static_cast<double>(f.planner.reweighted_entries() - before), benchmark::Counter::kIsRate);
-  state.counters["stored"] = static_cast<double>(f.planner.num_episodes());
+  // CPU seconds per re-weighted entry (shown with an SI prefix: 2.5n = 2.5 ns).
+  state.counters["s/entry"] =
+      benchmark::Counter(entries, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["entries/episode"] = entries / static_cast<double>(episodes);
+}
+
+void register_all(const Scenario& s) {
+  // A fixed number of iterations, so the store grows by at most 10% while measured.
+  const std::pair<std::int64_t, std::int64_t> sizes[] = {
+      {1000, 100}, {10000, 1000}, {100000, 2000}};
+  for (const auto& [stored, iterations] : sizes) {
+    const Model& m = *s.model;
+    const double c = s.c;
+    for (const bool merge : {true, false}) {
+      benchmark::RegisterBenchmark((s.name + (merge ? "/new_merge" : "/new_nomerge")).c_str(),
+                                   [&m, c, merge](benchmark::State& st) {
+                                     LabecopOptions o;
+                                     o.c = c;
+                                     o.merge_histories = merge;
+                                     run<LabecopPlanner>(st, m, o);
+                                   })
+          ->Arg(stored)
+          ->Iterations(iterations)
+          ->Unit(benchmark::kMicrosecond);
+    }
+    benchmark::RegisterBenchmark((s.name + "/old").c_str(),
+                                 [&m, c](benchmark::State& st) {
+                                   legacy::LabecopOptions o;
+                                   o.c = c;
+                                   run<legacy::LabecopPlanner>(st, m, o);
+                                 })
+        ->Arg(stored)
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMicrosecond);
+  }
 }
 
 }  // namespace
 
-// A fixed number of iterations, so the store grows by at most 10% while measured.
-BENCHMARK(BM_LabecopEpisodes)->Arg(1000)->Iterations(100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LabecopEpisodes)->Arg(10000)->Iterations(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_LabecopEpisodes)->Arg(100000)->Iterations(2000)->Unit(benchmark::kMicrosecond);
-
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  static const Scenario scenarios[] = {{"LightDark1D", std::make_unique<LightDark1D>(), 20.0},
+                                       {"Passage", std::make_unique<Passage>(), 1000.0},
+                                       {"Factory4Dof", std::make_unique<Factory4Dof>(), 10.0}};
+  for (const Scenario& s : scenarios) register_all(s);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

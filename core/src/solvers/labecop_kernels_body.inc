@@ -15,11 +15,16 @@ LBC_ATTR inline v4d load(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-// The first `len` lanes from p, the others `pad`.
+// Lanes are built with initialisers, never through a stack array: a 32-byte
+// load of four 8-byte stores defeats store forwarding and costs ~15 cycles.
+// Lane l of a chunk is p[l · stride] when l < len, else `pad`.
+LBC_ATTR inline v4d load_strided(const double* p, std::size_t stride, std::size_t len, double pad) {
+  if (len == 4) return v4d{p[0], p[stride], p[2 * stride], p[3 * stride]};
+  return v4d{p[0], len > 1 ? p[stride] : pad, len > 2 ? p[2 * stride] : pad, pad};
+}
 LBC_ATTR inline v4d load_partial(const double* p, std::size_t len, double pad) {
-  double lanes[4] = {pad, pad, pad, pad};
-  for (std::size_t l = 0; l < len; ++l) lanes[l] = p[l];
-  return load(lanes);
+  if (len == 4) return load(p);
+  return load_strided(p, 1, len, pad);
 }
 LBC_ATTR inline void store_partial(double* p, v4d v, std::size_t len) {
   if (len == 4) {
@@ -30,9 +35,8 @@ LBC_ATTR inline void store_partial(double* p, v4d v, std::size_t len) {
 }
 LBC_ATTR inline v4d gather(const double* base, const std::uint32_t* index, std::size_t len,
                            double pad) {
-  double lanes[4] = {pad, pad, pad, pad};
-  for (std::size_t l = 0; l < len; ++l) lanes[l] = base[index[l]];
-  return load(lanes);
+  if (len == 4) return v4d{base[index[0]], base[index[1]], base[index[2]], base[index[3]]};
+  return v4d{base[index[0]], len > 1 ? base[index[1]] : pad, len > 2 ? base[index[2]] : pad, pad};
 }
 LBC_ATTR inline v4d select(v4i mask, v4d a, v4d b) {
   return (v4d)((mask & (v4i)a) | (~mask & (v4i)b));
@@ -54,20 +58,14 @@ LBC_ATTR inline v4d vexp(v4d x) {
   const v4d t = x * kLog2e + kShifter;
   const v4d n = t - kShifter;
   const v4d r = (x - n * kLn2Hi) - n * kLn2Lo;
-  v4d p = splat(1.0 / 6227020800.0);
-  p = p * r + 1.0 / 479001600.0;
-  p = p * r + 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  // Estrin's scheme: a dependency chain of 5 multiply-adds instead of Horner's 13.
+  const v4d r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+  const v4d q0 = (1.0 + r) + r2 * (0.5 + r * (1.0 / 6.0));
+  const v4d q1 = (1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0 + r * (1.0 / 5040.0));
+  const v4d q2 =
+      (1.0 / 40320.0 + r * (1.0 / 362880.0)) + r2 * (1.0 / 3628800.0 + r * (1.0 / 39916800.0));
+  const v4d q3 = 1.0 / 479001600.0 + r * (1.0 / 6227020800.0);
+  const v4d p = (q0 + r4 * q1) + r8 * (q2 + r4 * q3);
   const v4i exponent = ((v4i)t - (v4i)splat(kShifter) + 1023) << 52;
   return select(below, splat(0.0), p * (v4d)exponent);
 }
@@ -80,19 +78,14 @@ LBC_ATTR double gather_gaussian_logw(const double* parent_logw, const std::uint3
   for (std::size_t i = 0; i < n; i += 4) {
     const std::size_t len = std::min<std::size_t>(4, n - i);
     const double* p = pred + i * stride;
-    double norm[4] = {0.0, 0.0, 0.0, 0.0};
-    for (std::size_t l = 0; l < len; ++l) norm[l] = p[l * stride + 2 * obs_dim];
     v4d q = splat(0.0);
     for (std::size_t k = 0; k < obs_dim; ++k) {
-      double mean[4] = {0.0, 0.0, 0.0, 0.0}, inv_sd[4] = {0.0, 0.0, 0.0, 0.0};
-      for (std::size_t l = 0; l < len; ++l) {
-        mean[l] = p[l * stride + k];
-        inv_sd[l] = p[l * stride + obs_dim + k];
-      }
-      const v4d z = (o[k] - load(mean)) * load(inv_sd);
+      const v4d z = (o[k] - load_strided(p + k, stride, len, 0.0)) *
+                    load_strided(p + obs_dim + k, stride, len, 0.0);
       q = q + z * z;
     }
-    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (load(norm) - 0.5 * q);
+    const v4d norm = load_strided(p + 2 * obs_dim, stride, len, 0.0);
+    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (norm - 0.5 * q);
     top = vmax(top, lw);
     store_partial(out + i, lw, len);
   }

@@ -172,5 +172,4 @@ class LabecopPlanner final : public Planner {
   std::uint64_t reweighted_ = 0;
 };
 
-
 }  // namespace labecop::legacy
