@@ -31,14 +31,14 @@ static void test_labecop_parameters(void) {
 
   static const char* names[] = {
       "c",     "max_depth",     "backup",     "count_ended_in_nplus", "final_action",
-      "trunc", "max_extracted", "belief_leaf"};
+      "trunc", "max_extracted", "belief_leaf",          "merge_histories"};
   static const int types[] = {LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_STRING,
                               LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,  LBC_PARAM_REAL,
-                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN};
+                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_BOOLEAN};
   static const char* defaults[] = {"1.0", "0",   "\"bellman_max\"", "true", "\"max_q\"", "inf",
-                                   "0",   "true"};
-  CHECK(e.num_params == 8);
-  for (size_t i = 0; i < 8 && i < e.num_params; ++i) {
+                                   "0",   "true", "true"};
+  CHECK(e.num_params == 9);
+  for (size_t i = 0; i < 9 && i < e.num_params; ++i) {
     const lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", i);
     printf("  %-22s type %d default %s\n", p.name, p.type, p.default_text);
     CHECK(strcmp(p.name, names[i]) == 0);
