@@ -106,8 +106,8 @@ static void test_registry_errors(void) {
   CHECK_FAILS_WITH(lbc_registry_find(LBC_REGISTRY_SOLVERS, "labecopp", &n), LBC_ENOTFOUND,
                    "unknown solver 'labecopp'; did you mean 'labecop'? (valid solvers: labecop, "
                    "pomcpow, pomcp, abt, despot)");
-  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 8, &p), LBC_EINVAL,
-                   "lbc_registry_get_param: parameter index 8 >= the 8 parameters of 'labecop'");
+  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 9, &p), LBC_EINVAL,
+                   "lbc_registry_get_param: parameter index 9 >= the 9 parameters of 'labecop'");
   CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 5, 0, &p), LBC_EINVAL,
                    "lbc_registry_get_param: entry index 5 >= 5 entries of kind 1");
 }

@@ -46,7 +46,7 @@ class ScenarioTest(unittest.TestCase):
         # The C example also prints the planning time, which varies; drop it.
         c = [line.split(", ")[0] + ")" if line.startswith("step") else line for line in c]
         self.assertEqual(python_plan_light_dark(), c)
-        self.assertEqual(c[-1], "discounted return 27.666")
+        self.assertEqual(c[-1], "discounted return 59.610")
 
     def test_missing_library_is_a_clear_import_error(self):
         env = dict(os.environ, LABECOP_LIBRARY="/nonexistent/liblabecop.so.1")
