@@ -10,18 +10,23 @@ set(LABECOP_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
     "Where the Python package labecop is installed, relative to the prefix (Debian's path \
 for packages that serve every Python 3)")
 
+# labecop/plot/ is the file-only figure tool (python3 -m labecop.plot, docs/results.md).
 file(GLOB labecop_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/labecop/*.py)
+file(GLOB labecop_plot_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/labecop/plot/*.py)
 set(build_package ${CMAKE_CURRENT_BINARY_DIR}/labecop)
 set(copied "")
-foreach(source ${labecop_python_sources})
-  get_filename_component(file_name ${source} NAME)
-  if(file_name STREQUAL "_paths.py")
+foreach(source ${labecop_python_sources} ${labecop_plot_sources})
+  file(RELATIVE_PATH relative ${CMAKE_CURRENT_SOURCE_DIR}/labecop ${source})
+  if(relative STREQUAL "_paths.py")
     continue()
   endif()
-  add_custom_command(OUTPUT ${build_package}/${file_name}
-                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source} ${build_package}/
+  get_filename_component(subfolder ${relative} DIRECTORY)
+  add_custom_command(OUTPUT ${build_package}/${relative}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory ${build_package}/${subfolder}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different ${source}
+                             ${build_package}/${subfolder}/
                      DEPENDS ${source} VERBATIM)
-  list(APPEND copied ${build_package}/${file_name})
+  list(APPEND copied ${build_package}/${relative})
 endforeach()
 file(GENERATE OUTPUT ${build_package}/_paths.py
      CONTENT "# Written by the build (bindings/python/CMakeLists.txt): the built library.\n\
@@ -30,6 +35,8 @@ add_custom_target(labecop_python ALL DEPENDS ${copied})
 
 install(FILES ${labecop_python_sources}
         DESTINATION ${LABECOP_PYTHON_INSTALL_DIR}/labecop COMPONENT python)
+install(FILES ${labecop_plot_sources}
+        DESTINATION ${LABECOP_PYTHON_INSTALL_DIR}/labecop/plot COMPONENT python)
 # Computed at install time, from the prefix the install really uses (cmake --install --prefix).
 install(CODE "
   set(package_dir \"\${CMAKE_INSTALL_PREFIX}/${LABECOP_PYTHON_INSTALL_DIR}/labecop\")

@@ -103,6 +103,16 @@ with tempfile.TemporaryDirectory(prefix="labecop-install-") as tmp:
                 check=False, cwd=tmp, env=dict(env, PYTHONPATH=pydir))
         expect(r.returncode == 0 and r.stdout.strip() == "0.1.0 True",
                f"the installed Python package: {r.stdout}{r.stderr}")
+        # The figure tool is installed with the package and draws without the C library;
+        # Debian's python3 is the one with python3-matplotlib (scripts/setup.sh).
+        plot_python = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+        trace = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python",
+                             "plot_fixtures", "passage_trace.jsonl")
+        figure = os.path.join(tmp, "passage.png")
+        r = run([plot_python, "-m", "labecop.plot", "run", trace, "-o", figure], check=False,
+                cwd=tmp, env=dict(env, PYTHONPATH=pydir, LABECOP_LIBRARY="/nonexistent.so"))
+        expect(r.returncode == 0 and os.path.exists(figure) and os.path.getsize(figure) > 10000,
+               f"python3 -m labecop.plot from the installed package: {r.stdout}{r.stderr}")
     else:
         expect(False, f"no Python package under {pydir}")
 

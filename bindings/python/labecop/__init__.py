@@ -1,15 +1,30 @@
 """labecop: online POMDP planning for continuous observations, over the C ABI of
 liblabecop.so.1 (docs/python.md). Standard library only (ctypes)."""
-from ._library import lib as _lib
-from .errors import (BufferSizeError, CancelledError, ConfigError, FileError, InternalError,
-                     InvalidArgumentError, LabecopError, ModelError, NotFoundError,
-                     OutOfMemoryError, RunFailedError, ScriptError, UnsupportedError)
-from .log import log_to_python, set_log_handler
-from .experiment import ExperimentResult, check_experiment, run_experiment
-from .model import Model, ModelInfo, StepResult
-from .planner import Belief, Planner, PlanStats
-from .rng import Rng
-from .registry import registry
+import sys as _sys
+
+
+def _plot_tool_only():
+    """True under `python3 -m labecop.plot`, which reads files and needs no C library."""
+    argv = getattr(_sys, "orig_argv", [])
+    return argv[argv.index("-m") + 1:][:1] == ["labecop.plot"] if "-m" in argv else False
+
+
+try:
+    from ._library import lib as _lib
+except ImportError:
+    if not _plot_tool_only():
+        raise
+else:
+    from .errors import (BufferSizeError, CancelledError, ConfigError, FileError,
+                         InternalError, InvalidArgumentError, LabecopError, ModelError,
+                         NotFoundError, OutOfMemoryError, RunFailedError, ScriptError,
+                         UnsupportedError)
+    from .log import log_to_python, set_log_handler
+    from .experiment import ExperimentResult, check_experiment, run_experiment
+    from .model import Model, ModelInfo, StepResult
+    from .planner import Belief, Planner, PlanStats
+    from .rng import Rng
+    from .registry import registry
 
 __all__ = ["version", "build_info", "abi_version", "derive_seed", "registry",
            "set_log_handler", "log_to_python", "Model",
