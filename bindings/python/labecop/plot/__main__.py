@@ -64,7 +64,10 @@ def _figure(args):
             raise PlotInputError(f"run: give one trace file, not {len(args.files)}")
         meta, steps = read_trace(args.files[0])
         run = select_run(args.files[0], steps, args.solver, args.run, args.point)
-        return plot_run(meta["model"], run, args.belief_step, args.light)
+        figure = plot_run(meta["model"], run, args.belief_step, args.light)
+        if args.title:
+            figure.suptitle(args.title, fontsize=9)
+        return figure
     results = ResultSet(args.files)
     if args.command == "results":
         return plot_results(results, args.level, args.title)

@@ -33,7 +33,7 @@ def plot_results(results, level=0.95, title=None):
     ax.set_xticks(range(len(labels)), [f"{s}\nn={intervals[s].n}" for s in labels])
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.set_ylabel(f"mean {_RETURN}\n± {level:.0%} Student-t interval")
-    ax.set_title(title or _labels(results))
+    ax.set_title(title or _labels(results), fontsize=9)
     return fig
 
 
@@ -51,7 +51,7 @@ def plot_returns(results, bins=30, title=None):
         ax.axvline(mean_interval(values).mean, color="black", linestyle="--", linewidth=1)
         ax.set_ylabel(f"{solver}\nruns", fontsize=9)
     axes[-1].set_xlabel(f"{_RETURN} (dashed: mean)")
-    axes[0].set_title(title or f"return distribution, {_labels(results)}")
+    axes[0].set_title(title or f"return distribution, {_labels(results)}", fontsize=9)
     return fig
 
 
@@ -109,6 +109,6 @@ def plot_sweep(results, key=None, level=0.95, reference=("labecop",), log_x=True
         ax.set_xscale("log")
     ax.set_xlabel(x_label)
     ax.set_ylabel(f"mean {_RETURN}\n± {level:.0%} Student-t band")
-    ax.set_title(title or f"discretisation sweep, {_labels(results)}")
+    ax.set_title(title or f"discretisation sweep, {_labels(results)}", fontsize=9)
     ax.legend(fontsize=8)
     return fig
