@@ -117,6 +117,23 @@ class ResultFigures(PngCheck):
         row = summary_rows_csv(fixture("factory_results.csv"))[0]
         self.assertAlmostEqual(plot.solver_intervals(results)["labecop"].mean, row["mean"])
 
+    def test_csv_sweep_points_come_from_the_point_label(self):
+        rows = ["# meta {\"type\":\"meta\",\"model\":\"light_dark_1d\"}",
+                "point,solver,solver_name,run,discounted_return,terminal_reason"]
+        for width, run, value, reason in [("0.05", 0, 10.5, "terminal"),
+                                          ("0.05", 1, 12.5, "max_steps"),
+                                          ("1.0", 0, -3, "terminal"), ("1.0", 1, -5, "error")]:
+            rows.append(f"solver.pomcp.discretisation.width={width},pomcp,pomcp,{run},{value},"
+                        f"{reason}")
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "sweep.csv")
+            with open(path, "w") as f:
+                f.write("\n".join(rows) + "\n")
+            curves, references = plot.sweep_curves(plot.ResultSet([path]))
+        self.assertEqual(references, {})
+        self.assertEqual([(x, m.n, m.mean) for x, m in curves["pomcp"]],
+                         [(0.05, 2, 11.5), (1.0, 1, -3.0)])  # the failed run is left out
+
     def test_sweep_curves_are_the_sweeps_summary(self):
         names = [fixture(f"sweep_{s}.jsonl") for s in ("pomcp", "abt", "despot", "labecop")]
         fig = plot.plot_sweep(plot.ResultSet(names))
@@ -134,6 +151,8 @@ class ResultFigures(PngCheck):
         self.assertIn(reference, [line.get_ydata()[0] for line in ax.lines
                                   if line.get_linestyle() == "--"])
         self.assertEqual(ax.get_xscale(), "log")
+        self.assertEqual([t.get_text() for t in ax.get_xticklabels()],
+                         ["0.05", "0.1", "0.25", "0.5", "1", "2", "4", "8"])
         self.assert_drawn(fig)
 
 

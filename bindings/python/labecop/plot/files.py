@@ -31,10 +31,23 @@ def _csv_run(row):
             record[key] = json.loads(text)
         except (json.JSONDecodeError, TypeError):
             record[key] = text
-    if isinstance(record.get("sweep"), str) and record["sweep"]:
-        record["sweep"] = json.loads(record["sweep"])
-    record.setdefault("point", "")
+    record["point"] = str(record.get("point", ""))
+    if "sweep" not in record:
+        record["sweep"] = _point_values(record["point"])
     return record
+
+
+def _point_values(label):
+    """{key: value} from a CSV row's point label, "key=value" joined by commas (the CSV
+    rows carry no separate sweep field)."""
+    values = {}
+    for part in filter(None, (p.strip() for p in label.split(","))):
+        key, _, text = part.partition("=")
+        try:
+            values[key] = json.loads(text)
+        except json.JSONDecodeError:
+            values[key] = text
+    return values
 
 
 def _read_csv(path, lines):

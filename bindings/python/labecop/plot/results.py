@@ -104,9 +104,12 @@ def plot_sweep(results, key=None, level=0.95, reference=("labecop",), log_x=True
         ax.axhline(m.mean, color=color, linestyle="--", label=f"{solver} (reference, n={m.n})")
         if m.half_width is not None:
             ax.axhspan(m.low, m.high, color=color, alpha=0.15, linewidth=0)
-    if log_x and all(isinstance(x, (int, float)) and x > 0
-                     for points in curves.values() for x, _ in points):
-        ax.set_xscale("log")
+    xs = sorted({x for points in curves.values() for x, _ in points})
+    if all(isinstance(x, (int, float)) for x in xs):
+        if log_x and all(x > 0 for x in xs):
+            ax.set_xscale("log")
+        ax.set_xticks(xs, [f"{x:g}" for x in xs])
+        ax.minorticks_off()
     ax.set_xlabel(x_label)
     ax.set_ylabel(f"mean {_RETURN}\n± {level:.0%} Student-t band")
     ax.set_title(title or f"discretisation sweep, {_labels(results)}", fontsize=9)
