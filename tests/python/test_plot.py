@@ -101,6 +101,19 @@ class ResultFigures(PngCheck):
             self.assertAlmostEqual(segment[1][1] - segment[0][1], 2 * half, places=6)
         self.assert_drawn(fig)
 
+    def test_a_sweep_file_gets_one_bar_and_one_histogram_per_point(self):
+        path = fixture("sweep_pomcp.jsonl")
+        results = plot.ResultSet([path])
+        fig = plot.plot_results(results)
+        bars = [c for c in fig.axes[0].containers
+                if isinstance(c, matplotlib.container.BarContainer)][0]
+        rows = summary_rows(path)
+        self.assertEqual(len(bars), len(rows))
+        for bar, row in zip(bars, rows):
+            self.assertAlmostEqual(bar.get_height(), row["mean"], places=9)
+        self.assertEqual(fig.axes[0].get_xticklabels()[1].get_text(), "pomcp @ width=0.1\nn=2")
+        self.assertEqual(len(plot.plot_returns(results).axes), 8)
+
     def test_return_histograms_hold_every_run(self):
         results = plot.ResultSet([fixture("light_dark_results.jsonl")])
         fig = plot.plot_returns(results, bins=10)

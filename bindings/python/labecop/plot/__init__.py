@@ -4,13 +4,14 @@ Reads the files only (it needs matplotlib, not liblabecop.so.1). Command line:
 `python3 -m labecop.plot {results,returns,sweep,run} FILE... -o OUT` writes OUT.svg and
 OUT.png; `python3 -m labecop.plot --help` lists the options."""
 from .files import PlotInputError, ResultSet, read_trace, select_run
-from .results import plot_results, plot_returns, plot_sweep, solver_intervals, sweep_curves
+from .results import (plot_results, plot_returns, plot_sweep, returns_by_entry, solver_intervals,
+                      sweep_curves)
 from .runs import (factory_joint_positions, plot_factory, plot_light_dark, plot_passage,
                    plot_run)
 from .stats import MeanInterval, mean_interval, t_quantile
 
 __all__ = ["PlotInputError", "ResultSet", "read_trace", "select_run", "plot_results",
-           "plot_returns", "plot_sweep", "solver_intervals", "sweep_curves",
+           "plot_returns", "plot_sweep", "returns_by_entry", "solver_intervals", "sweep_curves",
            "factory_joint_positions", "plot_factory", "plot_light_dark", "plot_passage",
            "plot_run", "MeanInterval", "mean_interval", "t_quantile", "save"]
 

@@ -14,10 +14,30 @@ def _labels(results):
     return ", ".join(sorted({m.get("model", "?") for m in results.metas})) or "results"
 
 
+def _short_point(point):
+    """"solver.abt.discretisation.threshold=0.1" -> "threshold=0.1" (each key's last part)."""
+    return ",".join(part.split("=", 1)[0].rsplit(".", 1)[-1] + "=" + part.split("=", 1)[-1]
+                    for part in point.split(","))
+
+
+def returns_by_entry(results):
+    """{label: returns of the finished runs}, one entry per solver; with several sweep
+    points, one per (point, solver), labelled "solver @ point"."""
+    points = list(dict.fromkeys(r.get("point", "") for r in results.runs))
+    entries = {}
+    for point in points:
+        for solver in results.solvers():
+            values = results.returns(solver, point)
+            if values:
+                label = f"{solver} @ {_short_point(point)}" if len(points) > 1 else solver
+                entries[label] = values
+    return entries
+
+
 def solver_intervals(results, level=0.95):
-    """{solver label: MeanInterval} over the finished runs of every point pooled."""
-    return {s: mean_interval(results.returns(s), level) for s in results.solvers()
-            if results.returns(s)}
+    """{label: MeanInterval} for the entries of returns_by_entry."""
+    return {label: mean_interval(values, level)
+            for label, values in returns_by_entry(results).items()}
 
 
 def plot_results(results, level=0.95, title=None):
@@ -30,7 +50,8 @@ def plot_results(results, level=0.95, title=None):
     errors = [intervals[s].half_width or 0.0 for s in labels]
     ax.bar(range(len(labels)), means, yerr=errors, capsize=6, color="C0", alpha=0.8,
            error_kw={"elinewidth": 1.5})
-    ax.set_xticks(range(len(labels)), [f"{s}\nn={intervals[s].n}" for s in labels])
+    ax.set_xticks(range(len(labels)), [f"{s}\nn={intervals[s].n}" for s in labels],
+                  rotation=30 if len(labels) > 6 else 0, fontsize=8 if len(labels) > 6 else 10)
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.set_ylabel(f"mean {_RETURN}\n± {level:.0%} Student-t interval")
     ax.set_title(title or _labels(results), fontsize=9)
@@ -38,15 +59,17 @@ def plot_results(results, level=0.95, title=None):
 
 
 def plot_returns(results, bins=30, title=None):
-    """The returns of each solver as a histogram, one row per solver on one x axis."""
-    labels = [s for s in results.solvers() if results.returns(s)]
+    """The returns of each solver (and sweep point) as a histogram, one row each on one
+    x axis."""
+    entries = returns_by_entry(results)
+    labels = list(entries)
     fig = Figure(figsize=(6.4, 0.6 + 1.4 * len(labels)), layout="constrained")
     axes = fig.subplots(len(labels), 1, sharex=True, squeeze=False)[:, 0]
-    every = [v for s in labels for v in results.returns(s)]
+    every = [v for values in entries.values() for v in values]
     low, high = min(every), max(every)
     edges = [low + (high - low) * i / bins for i in range(bins + 1)] if high > low else bins
     for index, (ax, solver) in enumerate(zip(axes, labels)):
-        values = results.returns(solver)
+        values = entries[solver]
         ax.hist(values, bins=edges, color=f"C{index}", alpha=0.85)
         ax.axvline(mean_interval(values).mean, color="black", linestyle="--", linewidth=1)
         ax.set_ylabel(f"{solver}\nruns", fontsize=9)
