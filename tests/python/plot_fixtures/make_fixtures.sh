@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes the small result and trace files that tests/python/test_plot.py draws (quick
+# Writes the small result and trace files that tests/python/test_plot_*.py draw (quick
 # fixed-episode runs, so they are reproducible): bash make_fixtures.sh BUILD_DIR
 set -euo pipefail
 cli="$1/bindings/cli/labecop-cli"

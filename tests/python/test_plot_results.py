@@ -1,52 +1,14 @@
-"""labecop.plot (docs/results.md §Pictures): the statistics, and each figure drawn from the
-small result and trace files in plot_fixtures/ (made by plot_fixtures/make_fixtures.sh),
-checked through the figure's data and the decoded PNG."""
-import json
+"""labecop.plot (docs/results.md §Pictures): the statistics, and the result-file figures
+drawn from the small runs in plot_fixtures/, checked through the figure's data and the PNG."""
 import math
 import os
-import subprocess
-import sys
 import tempfile
 import unittest
 
-import matplotlib
+import matplotlib.container
 
-matplotlib.use("Agg")
-import matplotlib.container  # noqa: E402
-import matplotlib.image  # noqa: E402
-import matplotlib.patches  # noqa: E402
-
-from labecop import plot  # noqa: E402
-
-FIXTURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "plot_fixtures")
-
-
-def fixture(name):
-    return os.path.join(FIXTURES, name)
-
-
-def summary_rows(path):
-    with open(path) as f:
-        records = [json.loads(line) for line in f]
-    return [r for r in records if r["type"] == "summary"][-1]["results"]
-
-
-class PngCheck(unittest.TestCase):
-    def assert_drawn(self, fig):
-        """Saves fig as PNG and SVG and checks that the PNG holds a picture, not a blank."""
-        with tempfile.TemporaryDirectory() as tmp:
-            svg, png = plot.save(fig, os.path.join(tmp, "figure"))
-            self.assertTrue(svg.endswith(".svg") and png.endswith(".png"))
-            with open(svg) as f:
-                self.assertIn("<svg", f.read(2000))
-            pixels = matplotlib.image.imread(png)[:, :, :3]
-        width, height = fig.get_size_inches() * 100
-        self.assertEqual(pixels.shape[:2], (round(height), round(width)))
-        ink = (pixels.sum(axis=2) < 2.9).mean()  # share of pixels that are not white
-        self.assertGreater(ink, 0.02)
-        self.assertLess(ink, 0.9)
-        coloured = (pixels.max(axis=2) - pixels.min(axis=2) > 0.2).mean()
-        self.assertGreater(coloured, 0.002)
+from labecop import plot
+from plot_checks import PngCheck, fixture, summary_rows, summary_rows_csv
 
 
 class Statistics(unittest.TestCase):
@@ -167,93 +129,6 @@ class ResultFigures(PngCheck):
         self.assertEqual([t.get_text() for t in ax.get_xticklabels()],
                          ["0.05", "0.1", "0.25", "0.5", "1", "2", "4", "8"])
         self.assert_drawn(fig)
-
-
-def summary_rows_csv(path):
-    with open(path) as f:
-        line = [line for line in f if line.startswith("# summary ")][-1]
-    return json.loads(line[len("# summary "):])["results"]
-
-
-class RunFigures(PngCheck):
-    def test_passage_map_belief_scans_and_path(self):
-        meta, steps = plot.read_trace(fixture("passage_trace.jsonl"))
-        run = plot.select_run("passage_trace.jsonl", steps)
-        fig = plot.plot_run(meta["model"], run)
-        ax = fig.axes[0]
-        path = [line for line in ax.lines if line.get_label() == "robot path"][0]
-        self.assertEqual(list(path.get_xdata()), [s["state"][0] for s in run] +
-                         [run[-1]["next_state"][0]])
-        self.assertEqual(list(path.get_ydata()), [s["state"][1] for s in run] +
-                         [run[-1]["next_state"][1]])
-        scans = [s for s in run if s["action_name"] == "SCAN"]
-        self.assertGreater(len(scans), 0)
-        circles = [p for p in ax.patches if isinstance(p, matplotlib.patches.Circle)]
-        self.assertEqual(sorted(c.get_radius() for c in circles),
-                         sorted(d for s in scans for d in s["observation"]))
-        squares = [p for p in ax.patches if p.get_label().startswith("obstacle")]
-        self.assertEqual([(sq.get_x() + 0.5, sq.get_y() + 0.5) for sq in squares],
-                         [tuple(run[0]["state"][2 + 2 * i:4 + 2 * i]) for i in range(3)])
-        belief = [c for c in ax.collections if len(c.get_offsets()) == len(run[-1]["belief"])]
-        self.assertEqual(len(belief), 3)
-        self.assert_drawn(fig)
-
-    def test_light_dark_position_belief_and_light(self):
-        meta, steps = plot.read_trace(fixture("light_dark_trace.jsonl"))
-        run = plot.select_run("light_dark_trace.jsonl", steps, solver="labecop", run=0)
-        fig = plot.plot_run(meta["model"], run, light=10.0)
-        ax = fig.axes[0]
-        truth = [line for line in ax.lines if line.get_label() == "true position"][0]
-        self.assertEqual(list(truth.get_ydata()), [s["state"][0] for s in run])
-        light = [line for line in ax.lines if line.get_label().startswith("light")][0]
-        self.assertEqual(list(light.get_ydata()), [10.0, 10.0])
-        self.assertEqual(len(ax.collections[0].get_offsets()),
-                         sum(len(s["belief"]) for s in run))
-        self.assert_drawn(fig)
-
-    def test_factory_tip_path_follows_the_observed_tip(self):
-        self.assertEqual(plot.factory_joint_positions([0, 0, 0, 0])[-1], (4.0, 0.0, 0.0))
-        tip = plot.factory_joint_positions([math.pi / 2, 0, math.pi / 2, 0])[-1]
-        for got, want in zip(tip, (0.0, 2.0, -2.0)):
-            self.assertAlmostEqual(got, want, places=12)
-        meta, steps = plot.read_trace(fixture("factory_trace.jsonl"))
-        run = plot.select_run("factory_trace.jsonl", steps)
-        fig = plot.plot_run(meta["model"], run)
-        top = fig.axes[0]
-        path = [line for line in top.lines if line.get_label() == "tip path"][0]
-        self.assertEqual(len(path.get_xdata()), len(run) + 1)
-        # The observation is the tip after the step plus noise of 0.2 m per axis.
-        errors = [math.dist((x, y), s["observation"][:2]) for x, y, s in
-                  zip(path.get_xdata()[1:], path.get_ydata()[1:], run)]
-        self.assertLess(sum(errors) / len(errors), 0.6)
-        self.assertEqual(len(fig.axes), 2)
-        self.assert_drawn(fig)
-
-    def test_unknown_run_is_named(self):
-        _, steps = plot.read_trace(fixture("passage_trace.jsonl"))
-        with self.assertRaisesRegex(plot.PlotInputError,
-                                    r"t.jsonl: no steps for solver 'pomcp' run None"):
-            plot.select_run("t.jsonl", steps, solver="pomcp")
-
-
-class CommandLine(unittest.TestCase):
-    def run_tool(self, *args):
-        env = dict(os.environ, LABECOP_LIBRARY="/nonexistent/liblabecop.so.1")
-        return subprocess.run([sys.executable, "-m", "labecop.plot", *args],
-                              capture_output=True, text=True, env=env, timeout=120)
-
-    def test_writes_svg_and_png_without_the_library(self):
-        with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "passage")
-            p = self.run_tool("run", fixture("passage_trace.jsonl"), "-o", out)
-            self.assertEqual(p.returncode, 0, p.stderr)
-            self.assertEqual(p.stdout.split(), [out + ".svg", out + ".png"])
-            self.assertGreater(matplotlib.image.imread(out + ".png").shape[0], 400)
-
-    def test_a_file_that_is_no_trace_is_an_error_naming_it(self):
-        p = self.run_tool("run", fixture("light_dark_results.jsonl"), "-o", "/tmp/unused.png")
-        self.assertEqual(p.returncode, 2)
-        self.assertIn("light_dark_results.jsonl:1: not a trace file", p.stderr)
 
 
 if __name__ == "__main__":
