@@ -5,6 +5,8 @@ beta function I_x(a, b) (Abramowitz & Stegun 26.7.1): for t > 0 and ν degrees o
 P(T ≤ t) = 1 − I_{ν/(ν+t²)}(ν/2, 1/2) / 2. I_x is evaluated by Lentz's continued fraction
 (Press et al., Numerical Recipes, §6.4), the quantile by bisection on the CDF.
 """
+from __future__ import annotations  # "float | None" below on Python 3.9
+
 import math
 from dataclasses import dataclass
 
