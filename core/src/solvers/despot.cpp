@@ -60,12 +60,20 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
   last_obs_.resize(obs_.size());
 }
 
-StepResult DespotPlanner::step_det(std::span<const double> s, int action, double phi_value,
-                                   std::span<double> s_next, std::span<double> o) {
+StepResult DespotPlanner::step_det(std::span<const double> s, int action, std::int32_t scenario,
+                                   int depth, std::span<double> s_next, std::span<double> o) {
   // step_det(s, a, φ): every random draw of the step comes from a generator
   // seeded by the bits of φ, so the same scenario at the same depth always
   // takes the same outcome (docs/solvers.md §DESPOT.2).
-  step_rng_.reseed(std::bit_cast<std::uint64_t>(phi_value));
+  const auto k = static_cast<std::size_t>(options_.num_scenarios);
+  const auto t = static_cast<std::size_t>(depth);
+  if (!seeded_depth_ready_[t]) {
+    for (std::size_t j = 0; j < k; ++j)
+      seeded_[t * k + j].reseed(
+          std::bit_cast<std::uint64_t>(phi(static_cast<std::int32_t>(j), depth)));
+    seeded_depth_ready_[t] = 1;
+  }
+  step_rng_ = seeded_[t * k + static_cast<std::size_t>(scenario)];
   return model_.step(s, action, step_rng_, s_next, o);
 }
 
@@ -74,6 +82,8 @@ void DespotPlanner::draw_streams(int steps_left) {
   streams_.resize(static_cast<std::size_t>(options_.num_scenarios) *
                   static_cast<std::size_t>(options_.search_depth));
   for (double& u : streams_) u = rng_.uniform();
+  seeded_.resize(streams_.size());
+  seeded_depth_ready_.assign(static_cast<std::size_t>(options_.search_depth), 0);
 }
 
 void DespotPlanner::partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
@@ -143,7 +153,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
   last_key_ = -1;
   double value = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
-    const StepResult r = step_det(states.subspan(i * sd, sd), action, phi(here.scenarios[i], depth),
+    const StepResult r = step_det(states.subspan(i * sd, sd), action, here.scenarios[i], depth,
                                   {here.next_states.data() + i * sd, sd}, obs_);
     value += w[i] * r.reward;
     here.keys[i] = r.terminal ? -1 : observation_key(here.branches, action);
@@ -228,29 +238,80 @@ void DespotPlanner::init_bounds(int v) {
     return;
   }
   const auto sd = static_cast<std::size_t>(state_dim_);
-  const std::size_t begin = v_particle_begin_[i], count = v_particle_count_[i];
-  const std::span<const double> states(p_states_.data() + begin * sd, count * sd);
-  const ValuedAction move = lower_bound_value(states, {p_scenarios_.data() + begin, count}, t);
+  const std::size_t count = v_particle_count_[i];
+  const std::span<const double> states(levels_[0].states.data(), count * sd);
   const double g = discount_pow_[static_cast<std::size_t>(t)];
-  v_default_action_[i] = move.action;
-  v_default_value_[i] = move.value * g;
-  v_lower_[i] = v_default_value_[i];
   const double upper = upper_bound_value(states) * g;
+  int action = lower_bound_action_;
+  const double lower = policy_value(0, count, t, 0, action);
+  v_default_action_[i] = action;
+  v_default_value_[i] = lower * g;
+  v_lower_[i] = v_default_value_[i];
   v_utility_upper_[i] = upper;
   v_upper_[i] = upper - options_.lambda;
   // No search below D - 1: close the gap there (and wherever the bounds cross).
   if (v_upper_[i] < v_lower_[i] || t == options_.search_depth - 1) v_upper_[i] = v_lower_[i];
 }
 
-void DespotPlanner::expand(int v) {
-  const auto vi = static_cast<std::size_t>(v);
-  const int t = v_depth_[vi];
-  const std::size_t begin = v_particle_begin_[vi], count = v_particle_count_[vi];
+double DespotPlanner::step_particles(std::size_t begin, std::size_t count, int depth, int action) {
   const auto sd = static_cast<std::size_t>(state_dim_);
   next_states_.resize(count * sd);
   keys_.resize(count);
-  v_first_q_[vi] = static_cast<std::int32_t>(q_parent_v_.size());
+  branches_.clear();
+  last_key_ = -1;
   const double w = weights_[0];
+  double reward = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t p = begin + k;
+    const StepResult r = step_det({p_states_.data() + p * sd, sd}, action, p_scenarios_[p], depth,
+                                  {next_states_.data() + k * sd, sd}, obs_);
+    reward += r.reward * w;
+    keys_[k] = r.terminal ? -1 : observation_key(branches_, action);
+  }
+  partition(count, keys_, branches_.size(), order_, offsets_);
+  return reward;
+}
+
+void DespotPlanner::gather_partition(std::size_t begin, std::size_t from, std::size_t to,
+                                     std::vector<double>& states,
+                                     std::vector<std::int32_t>& scenarios) const {
+  // Appends the particles order_[from, to) of the last step_particles call.
+  const auto sd = static_cast<std::size_t>(state_dim_);
+  const std::size_t states_at = states.size(), scenarios_at = scenarios.size();
+  states.resize(states_at + (to - from) * sd);
+  scenarios.resize(scenarios_at + (to - from));
+  for (std::size_t j = from; j < to; ++j) {
+    const auto k = static_cast<std::size_t>(order_[j]);
+    scenarios[scenarios_at + j - from] = p_scenarios_[begin + k];
+    std::copy_n(next_states_.data() + k * sd, sd, states.data() + states_at + (j - from) * sd);
+  }
+}
+
+void DespotPlanner::materialise(int v) {
+  // The children of an expansion keep only their particle count: most are
+  // never expanded, and storing every child's particles made the tree grow
+  // by num_actions x count states per trial. Stepping the parent's particles
+  // again under the same action gives the same states and the same partition
+  // (step_det is a function of state, action and φ; branches are numbered in
+  // particle order).
+  const auto i = static_cast<std::size_t>(v);
+  const int q = v_parent_q_[i];
+  const int parent = q_parent_v_[static_cast<std::size_t>(q)];
+  const auto pi = static_cast<std::size_t>(parent);
+  const std::size_t begin = v_particle_begin_[pi];
+  step_particles(begin, v_particle_count_[pi], v_depth_[pi], q - v_first_q_[pi]);
+  const auto part = static_cast<std::size_t>(v - q_child_begin_[static_cast<std::size_t>(q)]);
+  v_particle_begin_[i] = p_scenarios_.size();
+  gather_partition(begin, static_cast<std::size_t>(offsets_[part]),
+                   static_cast<std::size_t>(offsets_[part + 1]), p_states_, p_scenarios_);
+}
+
+void DespotPlanner::expand(int v) {
+  const auto vi = static_cast<std::size_t>(v);
+  if (v_particle_begin_[vi] == kNotStored) materialise(v);
+  const int t = v_depth_[vi];
+  const std::size_t begin = v_particle_begin_[vi], count = v_particle_count_[vi];
+  v_first_q_[vi] = static_cast<std::int32_t>(q_parent_v_.size());
   for (int a = 0; a < num_actions_; ++a) {
     const auto q = static_cast<std::size_t>(q_parent_v_.size());
     q_parent_v_.push_back(v);
@@ -261,20 +322,10 @@ void DespotPlanner::expand(int v) {
     q_upper_.push_back(0.0);
     q_utility_upper_.push_back(0.0);
 
-    branches_.clear();
-    last_key_ = -1;
-    double reward = 0.0;
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::size_t p = begin + k;
-      const StepResult r = step_det({p_states_.data() + p * sd, sd}, a, phi(p_scenarios_[p], t),
-                                    {next_states_.data() + k * sd, sd}, obs_);
-      reward += r.reward * w;
-      keys_[k] = r.terminal ? -1 : observation_key(branches_, a);
-    }
+    const double reward = step_particles(begin, count, t, a);
     const double step_reward =
         discount_pow_[static_cast<std::size_t>(t)] * reward - options_.lambda;
     const int partitions = branches_.size();
-    partition(count, keys_, partitions, order_, offsets_);
 
     double lower = step_reward, upper = step_reward;
     q_child_begin_[q] = static_cast<std::int32_t>(v_depth_.size());
@@ -282,16 +333,11 @@ void DespotPlanner::expand(int v) {
     for (int part = 0; part < partitions; ++part) {
       const auto from = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part)]);
       const auto to = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part) + 1]);
-      const std::size_t child_begin = p_scenarios_.size();
-      for (std::size_t j = from; j < to; ++j) {
-        const auto k = static_cast<std::size_t>(order_[j]);
-        const std::int32_t scenario = p_scenarios_[begin + k];
-        p_scenarios_.push_back(scenario);
-        p_states_.insert(p_states_.end(),
-                         next_states_.begin() + static_cast<std::ptrdiff_t>(k * sd),
-                         next_states_.begin() + static_cast<std::ptrdiff_t>((k + 1) * sd));
-      }
-      const int child = new_vnode(t + 1, static_cast<int>(q), child_begin, to - from);
+      RolloutLevel& first = levels_[0];
+      first.states.clear();
+      first.scenarios.clear();
+      gather_partition(begin, from, to, first.states, first.scenarios);
+      const int child = new_vnode(t + 1, static_cast<int>(q), kNotStored, to - from);
       init_bounds(child);
       lower += v_lower_[static_cast<std::size_t>(child)];
       upper += v_upper_[static_cast<std::size_t>(child)];
@@ -514,6 +560,8 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   }
   draw_streams(steps_left);  // a fresh K x D table of uniforms every step
   new_vnode(0, -1, 0, static_cast<std::size_t>(options_.num_scenarios));
+  levels_[0].states.assign(p_states_.begin(), p_states_.end());
+  levels_[0].scenarios.assign(p_scenarios_.begin(), p_scenarios_.end());
   init_bounds(0);
 
   stats_.episodes = run_trials(budget, clock);

@@ -68,8 +68,11 @@ class DespotPlanner final : public Planner {
                         static_cast<std::size_t>(options_.num_scenarios) +
                     static_cast<std::size_t>(scenario)];
   }
-  StepResult step_det(std::span<const double> s, int action, double phi_value,
+  StepResult step_det(std::span<const double> s, int action, std::int32_t scenario, int depth,
                       std::span<double> s_next, std::span<double> o);
+  // Steps a node's particles under `action` into next_states_ and partitions
+  // them by observation into order_ / offsets_; returns the summed weighted reward.
+  double step_particles(std::size_t begin, std::size_t count, int depth, int action);
   int observation_key(ObservationBranches& branches, int action);
   double policy_value(int level, std::size_t count, int depth, int steps, int& first_action);
   void partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
@@ -82,7 +85,14 @@ class DespotPlanner final : public Planner {
   int best_root_action();  // also fills the root statistics of stats_
 
   int new_vnode(int depth, int parent_q, std::size_t particle_begin, std::size_t count);
+  // The bounds of v from its particles (states in levels_[0]; the scenarios
+  // are consumed by the default-policy recursion).
   void init_bounds(int v);
+  // Stores the particles of a node about to be expanded (see the notes in
+  // docs/solvers.md §DESPOT.7): they are the parent's, stepped again.
+  void materialise(int v);
+  void gather_partition(std::size_t begin, std::size_t from, std::size_t to,
+                        std::vector<double>& states, std::vector<std::int32_t>& scenarios) const;
   void expand(int v);
   int trial();
   void backup(int v);
@@ -110,6 +120,11 @@ class DespotPlanner final : public Planner {
   bool has_default_policy_;  // the model's default_policy_action gives an action
 
   std::vector<double> streams_;  // K x D uniforms φ[k][t], see phi()
+  // The step generator seeded by φ[k][t], same layout, filled one depth at a
+  // time when first used: reseeding costs four dependent splitmix64 rounds,
+  // and each (k, t) is stepped many times per plan.
+  std::vector<Rng> seeded_;
+  std::vector<char> seeded_depth_ready_;
   std::vector<double> weights_;  // 1/K, K times (every particle has this weight)
   std::vector<double> discount_pow_;
 
@@ -121,7 +136,9 @@ class DespotPlanner final : public Planner {
   // Action (Q) nodes; the children of q are v ids child_begin .. child_begin + count - 1.
   std::vector<std::int32_t> q_parent_v_, q_child_begin_, q_child_count_;
   std::vector<double> q_step_reward_, q_lower_, q_upper_, q_utility_upper_;
-  // The particles of all belief nodes: states and scenario ids.
+  // The particles of the expanded belief nodes (and the root): states and
+  // scenario ids. A node that was never expanded has begin kNotStored.
+  static constexpr std::size_t kNotStored = static_cast<std::size_t>(-1);
   std::vector<double> p_states_;
   std::vector<std::int32_t> p_scenarios_;
 
