@@ -131,11 +131,21 @@ Tag::Tag(const TagConfig& config) : config_(config) {
   const int n = num_cells();
   auto tables = std::make_shared<Tables>();
   tables->dist = shortest_distances(*this);
-  tables->moves.resize(static_cast<std::size_t>(n * n));
+  std::vector<std::vector<Move>> moves(static_cast<std::size_t>(n * n));
   for (int rob = 0; rob < n; ++rob)
     for (int opp = 0; opp < n; ++opp)
-      tables->moves[static_cast<std::size_t>(rob * n + opp)] = opponent_moves_from(*this, rob, opp);
-  solve_mdp(*this, tables->moves, config.discount, tables->value, tables->action);
+      moves[static_cast<std::size_t>(rob * n + opp)] = opponent_moves_from(*this, rob, opp);
+  solve_mdp(*this, moves, config.discount, tables->value, tables->action);
+  tables->move_begin.push_back(0);
+  for (const std::vector<Move>& m : moves) {
+    tables->moves.insert(tables->moves.end(), m.begin(), m.end());
+    tables->move_begin.push_back(static_cast<std::uint32_t>(tables->moves.size()));
+  }
+  const int max_distance = *std::max_element(tables->dist.begin(), tables->dist.end());
+  for (int d = 0; d <= max_distance; ++d) {
+    const double gd = std::pow(config.discount, d);
+    tables->upper_bound.push_back(-(1.0 - gd) / (1.0 - config.discount) + kTagReward * gd);
+  }
   tables_ = std::move(tables);
   mode_scratch_.assign(static_cast<std::size_t>(n * n), 0.0);
 }
@@ -163,7 +173,9 @@ int Tag::next_robot_cell(int rob, int action) const {
 }
 
 std::span<const Tag::Move> Tag::opponent_moves(int rob, int opp) const {
-  return tables_->moves[static_cast<std::size_t>(rob * num_cells() + opp)];
+  const auto i = static_cast<std::size_t>(rob * num_cells() + opp);
+  const std::uint32_t begin = tables_->move_begin[i];
+  return {tables_->moves.data() + begin, tables_->move_begin[i + 1] - begin};
 }
 
 double Tag::observation_of(int rob, int opp) const {
@@ -189,7 +201,9 @@ StepResult Tag::step(std::span<const double> s, int action, Rng& rng, std::span<
                      std::span<double> o) const {
   if (action < 0 || action >= 5)
     throw Error(ErrorCode::invalid, "tag: bad action " + std::to_string(action));
-  std::copy(s.begin(), s.end(), s_next.begin());
+  s_next[0] = s[0];  // three elements, copied without a call to memmove
+  s_next[1] = s[1];
+  s_next[2] = s[2];
   const int rob = static_cast<int>(s[0]), opp = static_cast<int>(s[1]);
   o[0] = observation_of(rob, opp);
   if (is_terminal(s)) return {0.0, true};
@@ -235,9 +249,9 @@ bool Tag::reward_bounds(double& r_min, double& r_max) const {
 
 double Tag::despot_upper_bound(std::span<const double> s) const {
   if (is_terminal(s)) return 0.0;
+  // -(1 - γ^d) / (1 - γ) + 10 γ^d, tabulated by the shortest distance d.
   const int d = distance(static_cast<int>(s[0]), static_cast<int>(s[1]));
-  const double gd = std::pow(config_.discount, d);
-  return -(1.0 - gd) / (1.0 - config_.discount) + kTagReward * gd;
+  return tables_->upper_bound[static_cast<std::size_t>(d)];
 }
 
 double Tag::particle_lower_bound(std::span<const double> s) const {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -73,10 +74,14 @@ class Tag final : public Model {
 
  private:
   struct Tables {
-    std::vector<std::vector<Move>> moves;  // per rob * n + opp
-    std::vector<int> dist;                 // per a * n + b
-    std::vector<double> value;             // MDP V per state
-    std::vector<int> action;               // MDP policy per state
+    // The moves of state rob * n + opp are moves[move_begin[i] .. move_begin[i + 1]):
+    // one flat table, as the planners step this in their inner loops.
+    std::vector<Move> moves;
+    std::vector<std::uint32_t> move_begin;
+    std::vector<double> upper_bound;  // despot_upper_bound per shortest distance
+    std::vector<int> dist;            // per a * n + b
+    std::vector<double> value;        // MDP V per state
+    std::vector<int> action;          // MDP policy per state
   };
 
   TagConfig config_;

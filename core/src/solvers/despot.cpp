@@ -57,23 +57,32 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
   // levels once keeps references into them valid across the recursion.
   levels_.resize(static_cast<std::size_t>(options.search_depth) + 2);
   obs_.resize(static_cast<std::size_t>(obs_dim_));
+  particles_.reset(static_cast<std::size_t>(state_dim_), k);
   last_obs_.resize(obs_.size());
 }
 
-StepResult DespotPlanner::step_det(std::span<const double> s, int action, std::int32_t scenario,
-                                   int depth, std::span<double> s_next, std::span<double> o) {
+void DespotPlanner::seed_scenario(std::int32_t scenario) {
+  const auto d = static_cast<std::size_t>(options_.search_depth);
+  Rng* row = seeded_.data() + static_cast<std::size_t>(scenario) * d;
+  for (std::size_t t = 0; t < d; ++t)
+    row[t].reseed(std::bit_cast<std::uint64_t>(phi(scenario, static_cast<int>(t))));
+  seeded_ready_[static_cast<std::size_t>(scenario)] = 1;
+}
+
+// Inlined into the stepping loops: a call with spans passed on the stack cost
+// as much as the generator copy it wraps.
+[[gnu::always_inline]] inline StepResult DespotPlanner::step_det(std::span<const double> s,
+                                                                 int action, std::int32_t scenario,
+                                                                 int depth,
+                                                                 std::span<double> s_next,
+                                                                 std::span<double> o) {
   // step_det(s, a, φ): every random draw of the step comes from a generator
   // seeded by the bits of φ, so the same scenario at the same depth always
   // takes the same outcome (docs/solvers.md §DESPOT.2).
-  const auto k = static_cast<std::size_t>(options_.num_scenarios);
-  const auto t = static_cast<std::size_t>(depth);
-  if (!seeded_depth_ready_[t]) {
-    for (std::size_t j = 0; j < k; ++j)
-      seeded_[t * k + j].reseed(
-          std::bit_cast<std::uint64_t>(phi(static_cast<std::int32_t>(j), depth)));
-    seeded_depth_ready_[t] = 1;
-  }
-  step_rng_ = seeded_[t * k + static_cast<std::size_t>(scenario)];
+  if (!seeded_ready_[static_cast<std::size_t>(scenario)]) seed_scenario(scenario);
+  step_rng_ =
+      seeded_[static_cast<std::size_t>(scenario) * static_cast<std::size_t>(options_.search_depth) +
+              static_cast<std::size_t>(depth)];
   return model_.step(s, action, step_rng_, s_next, o);
 }
 
@@ -83,7 +92,7 @@ void DespotPlanner::draw_streams(int steps_left) {
                   static_cast<std::size_t>(options_.search_depth));
   for (double& u : streams_) u = rng_.uniform();
   seeded_.resize(streams_.size());
-  seeded_depth_ready_.assign(static_cast<std::size_t>(options_.search_depth), 0);
+  seeded_ready_.assign(static_cast<std::size_t>(options_.num_scenarios), 0);
 }
 
 void DespotPlanner::partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
@@ -261,9 +270,10 @@ double DespotPlanner::step_particles(std::size_t begin, std::size_t count, int d
   last_key_ = -1;
   const double w = weights_[0];
   double reward = 0.0;
+  const double* states = particles_.states(begin);
+  const std::int32_t* scenarios = particles_.scenarios(begin);
   for (std::size_t k = 0; k < count; ++k) {
-    const std::size_t p = begin + k;
-    const StepResult r = step_det({p_states_.data() + p * sd, sd}, action, p_scenarios_[p], depth,
+    const StepResult r = step_det({states + k * sd, sd}, action, scenarios[k], depth,
                                   {next_states_.data() + k * sd, sd}, obs_);
     reward += r.reward * w;
     keys_[k] = r.terminal ? -1 : observation_key(branches_, action);
@@ -272,18 +282,16 @@ double DespotPlanner::step_particles(std::size_t begin, std::size_t count, int d
   return reward;
 }
 
-void DespotPlanner::gather_partition(std::size_t begin, std::size_t from, std::size_t to,
-                                     std::vector<double>& states,
-                                     std::vector<std::int32_t>& scenarios) const {
-  // Appends the particles order_[from, to) of the last step_particles call.
+void DespotPlanner::gather_partition(const std::int32_t* scenarios, std::size_t from,
+                                     std::size_t to, double* states_out,
+                                     std::int32_t* scenarios_out) const {
+  // The particles order_[from, to) of the last step_particles call, whose
+  // scenario ids were `scenarios`.
   const auto sd = static_cast<std::size_t>(state_dim_);
-  const std::size_t states_at = states.size(), scenarios_at = scenarios.size();
-  states.resize(states_at + (to - from) * sd);
-  scenarios.resize(scenarios_at + (to - from));
   for (std::size_t j = from; j < to; ++j) {
     const auto k = static_cast<std::size_t>(order_[j]);
-    scenarios[scenarios_at + j - from] = p_scenarios_[begin + k];
-    std::copy_n(next_states_.data() + k * sd, sd, states.data() + states_at + (j - from) * sd);
+    scenarios_out[j - from] = scenarios[k];
+    std::copy_n(next_states_.data() + k * sd, sd, states_out + (j - from) * sd);
   }
 }
 
@@ -301,9 +309,11 @@ void DespotPlanner::materialise(int v) {
   const std::size_t begin = v_particle_begin_[pi];
   step_particles(begin, v_particle_count_[pi], v_depth_[pi], q - v_first_q_[pi]);
   const auto part = static_cast<std::size_t>(v - q_child_begin_[static_cast<std::size_t>(q)]);
-  v_particle_begin_[i] = p_scenarios_.size();
-  gather_partition(begin, static_cast<std::size_t>(offsets_[part]),
-                   static_cast<std::size_t>(offsets_[part + 1]), p_states_, p_scenarios_);
+  const std::size_t stored = particles_.allocate(v_particle_count_[i]);
+  v_particle_begin_[i] = stored;
+  gather_partition(particles_.scenarios(begin), static_cast<std::size_t>(offsets_[part]),
+                   static_cast<std::size_t>(offsets_[part + 1]), particles_.states(stored),
+                   particles_.scenarios(stored));
 }
 
 void DespotPlanner::expand(int v) {
@@ -334,9 +344,10 @@ void DespotPlanner::expand(int v) {
       const auto from = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part)]);
       const auto to = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part) + 1]);
       RolloutLevel& first = levels_[0];
-      first.states.clear();
-      first.scenarios.clear();
-      gather_partition(begin, from, to, first.states, first.scenarios);
+      first.states.resize((to - from) * static_cast<std::size_t>(state_dim_));
+      first.scenarios.resize(to - from);
+      gather_partition(particles_.scenarios(begin), from, to, first.states.data(),
+                       first.scenarios.data());
       const int child = new_vnode(t + 1, static_cast<int>(q), kNotStored, to - from);
       init_bounds(child);
       lower += v_lower_[static_cast<std::size_t>(child)];
@@ -477,8 +488,7 @@ void DespotPlanner::clear_tree() {
   q_lower_.clear();
   q_upper_.clear();
   q_utility_upper_.clear();
-  p_states_.clear();
-  p_scenarios_.clear();
+  particles_.clear();
 }
 
 bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
@@ -494,10 +504,14 @@ bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
   const auto k = static_cast<std::size_t>(options_.num_scenarios);
   systematic_resample(root_log_weights_, k, rng_, sample_index_);
   for (std::size_t i = k; i > 1; --i) std::swap(sample_index_[i - 1], sample_index_[rng_.below(i)]);
+  const std::size_t root = particles_.allocate(k);
+  double* states = particles_.states(root);
+  std::int32_t* scenarios = particles_.scenarios(root);
+  const auto sd = static_cast<std::size_t>(state_dim_);
   for (std::size_t i = 0; i < k; ++i) {
     const auto s = belief.state(sample_index_[i]);
-    p_states_.insert(p_states_.end(), s.begin(), s.end());
-    p_scenarios_.push_back(static_cast<std::int32_t>(i));
+    std::copy(s.begin(), s.end(), states + i * sd);
+    scenarios[i] = static_cast<std::int32_t>(i);
   }
   return true;
 }
@@ -560,8 +574,10 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   }
   draw_streams(steps_left);  // a fresh K x D table of uniforms every step
   new_vnode(0, -1, 0, static_cast<std::size_t>(options_.num_scenarios));
-  levels_[0].states.assign(p_states_.begin(), p_states_.end());
-  levels_[0].scenarios.assign(p_scenarios_.begin(), p_scenarios_.end());
+  const auto k = static_cast<std::size_t>(options_.num_scenarios);
+  levels_[0].states.assign(particles_.states(0),
+                           particles_.states(0) + k * static_cast<std::size_t>(state_dim_));
+  levels_[0].scenarios.assign(particles_.scenarios(0), particles_.scenarios(0) + k);
   init_bounds(0);
 
   stats_.episodes = run_trials(budget, clock);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "despot_particles.hpp"
 #include "labecop/discretiser.hpp"
 #include "labecop/planner.hpp"
 #include "labecop/rng.hpp"
@@ -68,6 +69,7 @@ class DespotPlanner final : public Planner {
                         static_cast<std::size_t>(options_.num_scenarios) +
                     static_cast<std::size_t>(scenario)];
   }
+  [[gnu::noinline]] void seed_scenario(std::int32_t scenario);
   StepResult step_det(std::span<const double> s, int action, std::int32_t scenario, int depth,
                       std::span<double> s_next, std::span<double> o);
   // Steps a node's particles under `action` into next_states_ and partitions
@@ -91,8 +93,8 @@ class DespotPlanner final : public Planner {
   // Stores the particles of a node about to be expanded (see the notes in
   // docs/solvers.md §DESPOT.7): they are the parent's, stepped again.
   void materialise(int v);
-  void gather_partition(std::size_t begin, std::size_t from, std::size_t to,
-                        std::vector<double>& states, std::vector<std::int32_t>& scenarios) const;
+  void gather_partition(const std::int32_t* scenarios, std::size_t from, std::size_t to,
+                        double* states_out, std::int32_t* scenarios_out) const;
   void expand(int v);
   int trial();
   void backup(int v);
@@ -120,11 +122,12 @@ class DespotPlanner final : public Planner {
   bool has_default_policy_;  // the model's default_policy_action gives an action
 
   std::vector<double> streams_;  // K x D uniforms φ[k][t], see phi()
-  // The step generator seeded by φ[k][t], same layout, filled one depth at a
-  // time when first used: reseeding costs four dependent splitmix64 rounds,
-  // and each (k, t) is stepped many times per plan.
+  // The step generator seeded by φ[k][t], scenario-major (a rollout steps one
+  // scenario through consecutive depths), filled one scenario at a time when
+  // first used: reseeding costs four dependent splitmix64 rounds, and each
+  // (k, t) is stepped many times per plan.
   std::vector<Rng> seeded_;
-  std::vector<char> seeded_depth_ready_;
+  std::vector<char> seeded_ready_;
   std::vector<double> weights_;  // 1/K, K times (every particle has this weight)
   std::vector<double> discount_pow_;
 
@@ -136,11 +139,10 @@ class DespotPlanner final : public Planner {
   // Action (Q) nodes; the children of q are v ids child_begin .. child_begin + count - 1.
   std::vector<std::int32_t> q_parent_v_, q_child_begin_, q_child_count_;
   std::vector<double> q_step_reward_, q_lower_, q_upper_, q_utility_upper_;
-  // The particles of the expanded belief nodes (and the root): states and
-  // scenario ids. A node that was never expanded has begin kNotStored.
+  // The particles of the expanded belief nodes and the root, by v_particle_begin_;
+  // a node that was never expanded has begin kNotStored.
   static constexpr std::size_t kNotStored = static_cast<std::size_t>(-1);
-  std::vector<double> p_states_;
-  std::vector<std::int32_t> p_scenarios_;
+  DespotParticleStore particles_;
 
   // Expansion scratch.
   std::vector<double> next_states_, obs_, last_obs_;
