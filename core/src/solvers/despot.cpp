@@ -27,7 +27,10 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
       obs_dim_(model.obs_dim()),
       discount_(model.discount()),
       lower_bound_action_(model.particle_lower_bound_action()),
-      has_default_policy_(true) {
+      has_default_policy_(true),
+      // A rollout's sub-call from depth t + 1 has taken one step already; it
+      // equals a fresh rollout there unless max_policy_sim_len cuts it first.
+      reuse_first_step_(options.max_policy_sim_len >= options.search_depth) {
   if (options.num_scenarios < 1 || options.search_depth < 1 || options.lambda < 0.0 ||
       options.max_policy_sim_len < 0 || !(options.xi >= 0.0 && options.xi <= 1.0))
     throw Error(ErrorCode::invalid,
@@ -141,6 +144,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     return v;
   };
   first_action = lower_bound_action_;
+  if (level == 0) first_step_action_ = -1;
   // The run ends here: nothing more is earned (docs/solvers.md §Shared.3, decision J1).
   if (depth >= steps_left_) return 0.0;
   // The streams are exhausted, or the policy has run long enough.
@@ -155,6 +159,11 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     throw Error(ErrorCode::model, "model '" + model_.name() + "' default policy returned action " +
                                       std::to_string(action));
   first_action = action;
+  if (level == 0) {
+    first_step_action_ = action;
+    first_step_values_.clear();
+    first_step_actions_.clear();
+  }
 
   here.next_states.resize(count * sd);
   here.keys.resize(count);
@@ -174,8 +183,10 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     // is not needed after the recursion, so hand the buffers down.
     next.states.swap(here.next_states);
     next.scenarios.swap(here.scenarios);
-    int ignored;
-    return value + discount_ * policy_value(level + 1, count, depth + 1, steps + 1, ignored);
+    int sub_action;
+    const double sub = policy_value(level + 1, count, depth + 1, steps + 1, sub_action);
+    if (level == 0) record_first_step(sub, sub_action);
+    return value + discount_ * sub;
   }
   partition(count, here.keys, partitions, here.order, here.offsets);
   for (int p = 0; p < partitions; ++p) {
@@ -189,8 +200,10 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
                   next.states.begin() + static_cast<std::ptrdiff_t>((j - from) * sd));
       next.scenarios[j - from] = here.scenarios[i];
     }
-    int ignored;
-    value += discount_ * policy_value(level + 1, to - from, depth + 1, steps + 1, ignored);
+    int sub_action;
+    const double sub = policy_value(level + 1, to - from, depth + 1, steps + 1, sub_action);
+    if (level == 0) record_first_step(sub, sub_action);
+    value += discount_ * sub;
   }
   return value;
 }
@@ -226,6 +239,8 @@ int DespotPlanner::new_vnode(int depth, int parent_q, std::size_t particle_begin
   v_utility_upper_.push_back(0.0);
   v_default_value_.push_back(0.0);
   v_default_action_.push_back(lower_bound_action_);
+  v_rollout_action_.push_back(-1);
+  v_rollout_begin_.push_back(0);
   return id;
 }
 
@@ -238,7 +253,12 @@ int DespotPlanner::parent_v(int v) const {
   return q < 0 ? -1 : q_parent_v_[static_cast<std::size_t>(q)];
 }
 
-void DespotPlanner::init_bounds(int v) {
+void DespotPlanner::record_first_step(double value, int action) {
+  first_step_values_.push_back(value);
+  first_step_actions_.push_back(action);
+}
+
+void DespotPlanner::init_bounds(int v, const CachedBound* cached) {
   const auto i = static_cast<std::size_t>(v);
   const int t = v_depth_[i];
   if (t >= steps_left_) {
@@ -252,7 +272,22 @@ void DespotPlanner::init_bounds(int v) {
   const double g = discount_pow_[static_cast<std::size_t>(t)];
   const double upper = upper_bound_value(states) * g;
   int action = lower_bound_action_;
-  const double lower = policy_value(0, count, t, 0, action);
+  double lower;
+  if (cached != nullptr) {
+    lower = cached->value;
+    action = cached->action;
+  } else {
+    lower = policy_value(0, count, t, 0, action);
+    if (reuse_first_step_ && first_step_action_ >= 0) {
+      // Keep the rollout's per-branch values for this node's expansion.
+      v_rollout_action_[i] = first_step_action_;
+      v_rollout_begin_[i] = static_cast<std::int32_t>(rollout_values_.size());
+      rollout_values_.insert(rollout_values_.end(), first_step_values_.begin(),
+                             first_step_values_.end());
+      rollout_actions_.insert(rollout_actions_.end(), first_step_actions_.begin(),
+                              first_step_actions_.end());
+    }
+  }
   v_default_action_[i] = action;
   v_default_value_[i] = lower * g;
   v_lower_[i] = v_default_value_[i];
@@ -336,6 +371,9 @@ void DespotPlanner::expand(int v) {
     const double step_reward =
         discount_pow_[static_cast<std::size_t>(t)] * reward - options_.lambda;
     const int partitions = branches_.size();
+    // The default policy's first step from v took this action: its branches
+    // are these children, and their default-policy values are already known.
+    const bool reuse = v_rollout_action_[vi] == a;
 
     double lower = step_reward, upper = step_reward;
     q_child_begin_[q] = static_cast<std::int32_t>(v_depth_.size());
@@ -349,7 +387,13 @@ void DespotPlanner::expand(int v) {
       gather_partition(particles_.scenarios(begin), from, to, first.states.data(),
                        first.scenarios.data());
       const int child = new_vnode(t + 1, static_cast<int>(q), kNotStored, to - from);
-      init_bounds(child);
+      if (reuse) {
+        const auto r = static_cast<std::size_t>(v_rollout_begin_[vi] + part);
+        const CachedBound cached{rollout_values_[r], rollout_actions_[r]};
+        init_bounds(child, &cached);
+      } else {
+        init_bounds(child, nullptr);
+      }
       lower += v_lower_[static_cast<std::size_t>(child)];
       upper += v_upper_[static_cast<std::size_t>(child)];
     }
@@ -481,6 +525,10 @@ void DespotPlanner::clear_tree() {
   v_utility_upper_.clear();
   v_default_value_.clear();
   v_default_action_.clear();
+  v_rollout_action_.clear();
+  v_rollout_begin_.clear();
+  rollout_values_.clear();
+  rollout_actions_.clear();
   q_parent_v_.clear();
   q_child_begin_.clear();
   q_child_count_.clear();
@@ -578,7 +626,7 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   levels_[0].states.assign(particles_.states(0),
                            particles_.states(0) + k * static_cast<std::size_t>(state_dim_));
   levels_[0].scenarios.assign(particles_.scenarios(0), particles_.scenarios(0) + k);
-  init_bounds(0);
+  init_bounds(0, nullptr);
 
   stats_.episodes = run_trials(budget, clock);
   stats_.action = best_root_action();

@@ -89,7 +89,12 @@ class DespotPlanner final : public Planner {
   int new_vnode(int depth, int parent_q, std::size_t particle_begin, std::size_t count);
   // The bounds of v from its particles (states in levels_[0]; the scenarios
   // are consumed by the default-policy recursion).
-  void init_bounds(int v);
+  struct CachedBound {
+    double value;  // the default-policy value, without the γ^t factor
+    int action;
+  };
+  void init_bounds(int v, const CachedBound* cached);
+  void record_first_step(double value, int action);
   // Stores the particles of a node about to be expanded (see the notes in
   // docs/solvers.md §DESPOT.7): they are the parent's, stepped again.
   void materialise(int v);
@@ -120,6 +125,7 @@ class DespotPlanner final : public Planner {
   int steps_left_ = 0;
   int lower_bound_action_;
   bool has_default_policy_;  // the model's default_policy_action gives an action
+  bool reuse_first_step_;    // see v_rollout_action_
 
   std::vector<double> streams_;  // K x D uniforms φ[k][t], see phi()
   // The step generator seeded by φ[k][t], scenario-major (a rollout steps one
@@ -136,6 +142,17 @@ class DespotPlanner final : public Planner {
   std::vector<std::size_t> v_particle_begin_, v_particle_count_;
   std::vector<double> v_lower_, v_upper_, v_utility_upper_, v_default_value_;
   std::vector<std::int32_t> v_default_action_;
+  // The first action of v's default-policy rollout (-1: none, or v's value
+  // came from its parent's rollout) and where the values and first actions of
+  // the rollout's branches after that action start in rollout_values_ /
+  // rollout_actions_: expanding v under that action reuses them for the
+  // children instead of running their rollouts again (docs/solvers.md §DESPOT.7).
+  std::vector<std::int32_t> v_rollout_action_, v_rollout_begin_;
+  std::vector<double> rollout_values_;
+  std::vector<std::int32_t> rollout_actions_;
+  int first_step_action_ = -1;  // of the last level-0 policy_value call
+  std::vector<double> first_step_values_;
+  std::vector<std::int32_t> first_step_actions_;
   // Action (Q) nodes; the children of q are v ids child_begin .. child_begin + count - 1.
   std::vector<std::int32_t> q_parent_v_, q_child_begin_, q_child_count_;
   std::vector<double> q_step_reward_, q_lower_, q_upper_, q_utility_upper_;
