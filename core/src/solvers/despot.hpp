@@ -96,7 +96,7 @@ class DespotPlanner final : public Planner {
   void init_bounds(int v, const CachedBound* cached);
   void record_first_step(double value, int action);
   // Stores the particles of a node about to be expanded (see the notes in
-  // docs/solvers.md §DESPOT.7): they are the parent's, stepped again.
+  // docs/solvers.md §DESPOT.8): they are the parent's, stepped again.
   void materialise(int v);
   void gather_partition(const std::int32_t* scenarios, std::size_t from, std::size_t to,
                         double* states_out, std::int32_t* scenarios_out) const;
@@ -146,7 +146,7 @@ class DespotPlanner final : public Planner {
   // came from its parent's rollout) and where the values and first actions of
   // the rollout's branches after that action start in rollout_values_ /
   // rollout_actions_: expanding v under that action reuses them for the
-  // children instead of running their rollouts again (docs/solvers.md §DESPOT.7).
+  // children instead of running their rollouts again (docs/solvers.md §DESPOT.8).
   std::vector<std::int32_t> v_rollout_action_, v_rollout_begin_;
   std::vector<double> rollout_values_;
   std::vector<std::int32_t> rollout_actions_;

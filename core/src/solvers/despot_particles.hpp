@@ -1,7 +1,7 @@
 // Storage of DESPOT's particles (states and scenario ids) for the belief
 // nodes of one tree. Blocks of fixed size are never moved or zero-filled and
 // are kept across trees, so a node's particles stay in place and a growing
-// tree costs no reallocation copies (docs/solvers.md §DESPOT.7).
+// tree costs no reallocation copies (docs/solvers.md §DESPOT.8).
 #pragma once
 
 #include <cstddef>
@@ -17,7 +17,8 @@ class DespotParticleStore {
   void reset(std::size_t state_dim, std::size_t min_block);
   // Forgets all particles, keeping the blocks.
   void clear() { used_ = 0; }
-  // Room for `count` contiguous particles; returns the index of the first.
+  // Room for `count` contiguous particles, count <= the block size (DESPOT's
+  // nodes hold at most K); returns the index of the first.
   std::size_t allocate(std::size_t count);
   double* states(std::size_t begin) {
     return blocks_[begin / block_size_].states.get() + (begin % block_size_) * state_dim_;
