@@ -27,7 +27,10 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
       obs_dim_(model.obs_dim()),
       discount_(model.discount()),
       lower_bound_action_(model.particle_lower_bound_action()),
-      has_default_policy_(true) {
+      has_default_policy_(true),
+      // A rollout's sub-call from depth t + 1 has taken one step already; it
+      // equals a fresh rollout there unless max_policy_sim_len cuts it first.
+      reuse_first_step_(options.max_policy_sim_len >= options.search_depth) {
   if (options.num_scenarios < 1 || options.search_depth < 1 || options.lambda < 0.0 ||
       options.max_policy_sim_len < 0 || !(options.xi >= 0.0 && options.xi <= 1.0))
     throw Error(ErrorCode::invalid,
@@ -57,15 +60,32 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
   // levels once keeps references into them valid across the recursion.
   levels_.resize(static_cast<std::size_t>(options.search_depth) + 2);
   obs_.resize(static_cast<std::size_t>(obs_dim_));
+  particles_.reset(static_cast<std::size_t>(state_dim_), k);
   last_obs_.resize(obs_.size());
 }
 
-StepResult DespotPlanner::step_det(std::span<const double> s, int action, double phi_value,
-                                   std::span<double> s_next, std::span<double> o) {
+void DespotPlanner::seed_scenario(std::int32_t scenario) {
+  const auto d = static_cast<std::size_t>(options_.search_depth);
+  Rng* row = seeded_.data() + static_cast<std::size_t>(scenario) * d;
+  for (std::size_t t = 0; t < d; ++t)
+    row[t].reseed(std::bit_cast<std::uint64_t>(phi(scenario, static_cast<int>(t))));
+  seeded_ready_[static_cast<std::size_t>(scenario)] = 1;
+}
+
+// Inlined into the stepping loops: a call with spans passed on the stack cost
+// as much as the generator copy it wraps.
+[[gnu::always_inline]] inline StepResult DespotPlanner::step_det(std::span<const double> s,
+                                                                 int action, std::int32_t scenario,
+                                                                 int depth,
+                                                                 std::span<double> s_next,
+                                                                 std::span<double> o) {
   // step_det(s, a, φ): every random draw of the step comes from a generator
   // seeded by the bits of φ, so the same scenario at the same depth always
   // takes the same outcome (docs/solvers.md §DESPOT.2).
-  step_rng_.reseed(std::bit_cast<std::uint64_t>(phi_value));
+  if (!seeded_ready_[static_cast<std::size_t>(scenario)]) seed_scenario(scenario);
+  step_rng_ =
+      seeded_[static_cast<std::size_t>(scenario) * static_cast<std::size_t>(options_.search_depth) +
+              static_cast<std::size_t>(depth)];
   return model_.step(s, action, step_rng_, s_next, o);
 }
 
@@ -74,6 +94,8 @@ void DespotPlanner::draw_streams(int steps_left) {
   streams_.resize(static_cast<std::size_t>(options_.num_scenarios) *
                   static_cast<std::size_t>(options_.search_depth));
   for (double& u : streams_) u = rng_.uniform();
+  seeded_.resize(streams_.size());
+  seeded_ready_.assign(static_cast<std::size_t>(options_.num_scenarios), 0);
 }
 
 void DespotPlanner::partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
@@ -122,6 +144,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     return v;
   };
   first_action = lower_bound_action_;
+  if (level == 0) first_step_action_ = -1;
   // The run ends here: nothing more is earned (docs/solvers.md §Shared.3, decision J1).
   if (depth >= steps_left_) return 0.0;
   // The streams are exhausted, or the policy has run long enough.
@@ -136,6 +159,11 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     throw Error(ErrorCode::model, "model '" + model_.name() + "' default policy returned action " +
                                       std::to_string(action));
   first_action = action;
+  if (level == 0) {
+    first_step_action_ = action;
+    first_step_values_.clear();
+    first_step_actions_.clear();
+  }
 
   here.next_states.resize(count * sd);
   here.keys.resize(count);
@@ -143,7 +171,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
   last_key_ = -1;
   double value = 0.0;
   for (std::size_t i = 0; i < count; ++i) {
-    const StepResult r = step_det(states.subspan(i * sd, sd), action, phi(here.scenarios[i], depth),
+    const StepResult r = step_det(states.subspan(i * sd, sd), action, here.scenarios[i], depth,
                                   {here.next_states.data() + i * sd, sd}, obs_);
     value += w[i] * r.reward;
     here.keys[i] = r.terminal ? -1 : observation_key(here.branches, action);
@@ -155,8 +183,10 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
     // is not needed after the recursion, so hand the buffers down.
     next.states.swap(here.next_states);
     next.scenarios.swap(here.scenarios);
-    int ignored;
-    return value + discount_ * policy_value(level + 1, count, depth + 1, steps + 1, ignored);
+    int sub_action;
+    const double sub = policy_value(level + 1, count, depth + 1, steps + 1, sub_action);
+    if (level == 0) record_first_step(sub, sub_action);
+    return value + discount_ * sub;
   }
   partition(count, here.keys, partitions, here.order, here.offsets);
   for (int p = 0; p < partitions; ++p) {
@@ -170,8 +200,10 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
                   next.states.begin() + static_cast<std::ptrdiff_t>((j - from) * sd));
       next.scenarios[j - from] = here.scenarios[i];
     }
-    int ignored;
-    value += discount_ * policy_value(level + 1, to - from, depth + 1, steps + 1, ignored);
+    int sub_action;
+    const double sub = policy_value(level + 1, to - from, depth + 1, steps + 1, sub_action);
+    if (level == 0) record_first_step(sub, sub_action);
+    value += discount_ * sub;
   }
   return value;
 }
@@ -207,6 +239,8 @@ int DespotPlanner::new_vnode(int depth, int parent_q, std::size_t particle_begin
   v_utility_upper_.push_back(0.0);
   v_default_value_.push_back(0.0);
   v_default_action_.push_back(lower_bound_action_);
+  v_rollout_action_.push_back(-1);
+  v_rollout_begin_.push_back(0);
   return id;
 }
 
@@ -219,7 +253,12 @@ int DespotPlanner::parent_v(int v) const {
   return q < 0 ? -1 : q_parent_v_[static_cast<std::size_t>(q)];
 }
 
-void DespotPlanner::init_bounds(int v) {
+void DespotPlanner::record_first_step(double value, int action) {
+  first_step_values_.push_back(value);
+  first_step_actions_.push_back(action);
+}
+
+void DespotPlanner::init_bounds(int v, const CachedBound* cached) {
   const auto i = static_cast<std::size_t>(v);
   const int t = v_depth_[i];
   if (t >= steps_left_) {
@@ -228,29 +267,96 @@ void DespotPlanner::init_bounds(int v) {
     return;
   }
   const auto sd = static_cast<std::size_t>(state_dim_);
-  const std::size_t begin = v_particle_begin_[i], count = v_particle_count_[i];
-  const std::span<const double> states(p_states_.data() + begin * sd, count * sd);
-  const ValuedAction move = lower_bound_value(states, {p_scenarios_.data() + begin, count}, t);
+  const std::size_t count = v_particle_count_[i];
+  const std::span<const double> states(levels_[0].states.data(), count * sd);
   const double g = discount_pow_[static_cast<std::size_t>(t)];
-  v_default_action_[i] = move.action;
-  v_default_value_[i] = move.value * g;
-  v_lower_[i] = v_default_value_[i];
   const double upper = upper_bound_value(states) * g;
+  int action = lower_bound_action_;
+  double lower;
+  if (cached != nullptr) {
+    lower = cached->value;
+    action = cached->action;
+  } else {
+    lower = policy_value(0, count, t, 0, action);
+    if (reuse_first_step_ && first_step_action_ >= 0) {
+      // Keep the rollout's per-branch values for this node's expansion.
+      v_rollout_action_[i] = first_step_action_;
+      v_rollout_begin_[i] = static_cast<std::int32_t>(rollout_values_.size());
+      rollout_values_.insert(rollout_values_.end(), first_step_values_.begin(),
+                             first_step_values_.end());
+      rollout_actions_.insert(rollout_actions_.end(), first_step_actions_.begin(),
+                              first_step_actions_.end());
+    }
+  }
+  v_default_action_[i] = action;
+  v_default_value_[i] = lower * g;
+  v_lower_[i] = v_default_value_[i];
   v_utility_upper_[i] = upper;
   v_upper_[i] = upper - options_.lambda;
   // No search below D - 1: close the gap there (and wherever the bounds cross).
   if (v_upper_[i] < v_lower_[i] || t == options_.search_depth - 1) v_upper_[i] = v_lower_[i];
 }
 
-void DespotPlanner::expand(int v) {
-  const auto vi = static_cast<std::size_t>(v);
-  const int t = v_depth_[vi];
-  const std::size_t begin = v_particle_begin_[vi], count = v_particle_count_[vi];
+double DespotPlanner::step_particles(std::size_t begin, std::size_t count, int depth, int action) {
   const auto sd = static_cast<std::size_t>(state_dim_);
   next_states_.resize(count * sd);
   keys_.resize(count);
-  v_first_q_[vi] = static_cast<std::int32_t>(q_parent_v_.size());
+  branches_.clear();
+  last_key_ = -1;
   const double w = weights_[0];
+  double reward = 0.0;
+  const double* states = particles_.states(begin);
+  const std::int32_t* scenarios = particles_.scenarios(begin);
+  for (std::size_t k = 0; k < count; ++k) {
+    const StepResult r = step_det({states + k * sd, sd}, action, scenarios[k], depth,
+                                  {next_states_.data() + k * sd, sd}, obs_);
+    reward += r.reward * w;
+    keys_[k] = r.terminal ? -1 : observation_key(branches_, action);
+  }
+  partition(count, keys_, branches_.size(), order_, offsets_);
+  return reward;
+}
+
+void DespotPlanner::gather_partition(const std::int32_t* scenarios, std::size_t from,
+                                     std::size_t to, double* states_out,
+                                     std::int32_t* scenarios_out) const {
+  // The particles order_[from, to) of the last step_particles call, whose
+  // scenario ids were `scenarios`.
+  const auto sd = static_cast<std::size_t>(state_dim_);
+  for (std::size_t j = from; j < to; ++j) {
+    const auto k = static_cast<std::size_t>(order_[j]);
+    scenarios_out[j - from] = scenarios[k];
+    std::copy_n(next_states_.data() + k * sd, sd, states_out + (j - from) * sd);
+  }
+}
+
+void DespotPlanner::materialise(int v) {
+  // The children of an expansion keep only their particle count: most are
+  // never expanded, and storing every child's particles made the tree grow
+  // by num_actions x count states per trial. Stepping the parent's particles
+  // again under the same action gives the same states and the same partition
+  // (step_det is a function of state, action and φ; branches are numbered in
+  // particle order).
+  const auto i = static_cast<std::size_t>(v);
+  const int q = v_parent_q_[i];
+  const int parent = q_parent_v_[static_cast<std::size_t>(q)];
+  const auto pi = static_cast<std::size_t>(parent);
+  const std::size_t begin = v_particle_begin_[pi];
+  step_particles(begin, v_particle_count_[pi], v_depth_[pi], q - v_first_q_[pi]);
+  const auto part = static_cast<std::size_t>(v - q_child_begin_[static_cast<std::size_t>(q)]);
+  const std::size_t stored = particles_.allocate(v_particle_count_[i]);
+  v_particle_begin_[i] = stored;
+  gather_partition(particles_.scenarios(begin), static_cast<std::size_t>(offsets_[part]),
+                   static_cast<std::size_t>(offsets_[part + 1]), particles_.states(stored),
+                   particles_.scenarios(stored));
+}
+
+void DespotPlanner::expand(int v) {
+  const auto vi = static_cast<std::size_t>(v);
+  if (v_particle_begin_[vi] == kNotStored) materialise(v);
+  const int t = v_depth_[vi];
+  const std::size_t begin = v_particle_begin_[vi], count = v_particle_count_[vi];
+  v_first_q_[vi] = static_cast<std::int32_t>(q_parent_v_.size());
   for (int a = 0; a < num_actions_; ++a) {
     const auto q = static_cast<std::size_t>(q_parent_v_.size());
     q_parent_v_.push_back(v);
@@ -261,20 +367,13 @@ void DespotPlanner::expand(int v) {
     q_upper_.push_back(0.0);
     q_utility_upper_.push_back(0.0);
 
-    branches_.clear();
-    last_key_ = -1;
-    double reward = 0.0;
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::size_t p = begin + k;
-      const StepResult r = step_det({p_states_.data() + p * sd, sd}, a, phi(p_scenarios_[p], t),
-                                    {next_states_.data() + k * sd, sd}, obs_);
-      reward += r.reward * w;
-      keys_[k] = r.terminal ? -1 : observation_key(branches_, a);
-    }
+    const double reward = step_particles(begin, count, t, a);
     const double step_reward =
         discount_pow_[static_cast<std::size_t>(t)] * reward - options_.lambda;
     const int partitions = branches_.size();
-    partition(count, keys_, partitions, order_, offsets_);
+    // The default policy's first step from v took this action: its branches
+    // are these children, and their default-policy values are already known.
+    const bool reuse = v_rollout_action_[vi] == a;
 
     double lower = step_reward, upper = step_reward;
     q_child_begin_[q] = static_cast<std::int32_t>(v_depth_.size());
@@ -282,17 +381,19 @@ void DespotPlanner::expand(int v) {
     for (int part = 0; part < partitions; ++part) {
       const auto from = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part)]);
       const auto to = static_cast<std::size_t>(offsets_[static_cast<std::size_t>(part) + 1]);
-      const std::size_t child_begin = p_scenarios_.size();
-      for (std::size_t j = from; j < to; ++j) {
-        const auto k = static_cast<std::size_t>(order_[j]);
-        const std::int32_t scenario = p_scenarios_[begin + k];
-        p_scenarios_.push_back(scenario);
-        p_states_.insert(p_states_.end(),
-                         next_states_.begin() + static_cast<std::ptrdiff_t>(k * sd),
-                         next_states_.begin() + static_cast<std::ptrdiff_t>((k + 1) * sd));
+      RolloutLevel& first = levels_[0];
+      first.states.resize((to - from) * static_cast<std::size_t>(state_dim_));
+      first.scenarios.resize(to - from);
+      gather_partition(particles_.scenarios(begin), from, to, first.states.data(),
+                       first.scenarios.data());
+      const int child = new_vnode(t + 1, static_cast<int>(q), kNotStored, to - from);
+      if (reuse) {
+        const auto r = static_cast<std::size_t>(v_rollout_begin_[vi] + part);
+        const CachedBound cached{rollout_values_[r], rollout_actions_[r]};
+        init_bounds(child, &cached);
+      } else {
+        init_bounds(child, nullptr);
       }
-      const int child = new_vnode(t + 1, static_cast<int>(q), child_begin, to - from);
-      init_bounds(child);
       lower += v_lower_[static_cast<std::size_t>(child)];
       upper += v_upper_[static_cast<std::size_t>(child)];
     }
@@ -424,6 +525,10 @@ void DespotPlanner::clear_tree() {
   v_utility_upper_.clear();
   v_default_value_.clear();
   v_default_action_.clear();
+  v_rollout_action_.clear();
+  v_rollout_begin_.clear();
+  rollout_values_.clear();
+  rollout_actions_.clear();
   q_parent_v_.clear();
   q_child_begin_.clear();
   q_child_count_.clear();
@@ -431,8 +536,7 @@ void DespotPlanner::clear_tree() {
   q_lower_.clear();
   q_upper_.clear();
   q_utility_upper_.clear();
-  p_states_.clear();
-  p_scenarios_.clear();
+  particles_.clear();
 }
 
 bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
@@ -448,10 +552,14 @@ bool DespotPlanner::sample_scenarios(const ParticleBelief& belief) {
   const auto k = static_cast<std::size_t>(options_.num_scenarios);
   systematic_resample(root_log_weights_, k, rng_, sample_index_);
   for (std::size_t i = k; i > 1; --i) std::swap(sample_index_[i - 1], sample_index_[rng_.below(i)]);
+  const std::size_t root = particles_.allocate(k);
+  double* states = particles_.states(root);
+  std::int32_t* scenarios = particles_.scenarios(root);
+  const auto sd = static_cast<std::size_t>(state_dim_);
   for (std::size_t i = 0; i < k; ++i) {
     const auto s = belief.state(sample_index_[i]);
-    p_states_.insert(p_states_.end(), s.begin(), s.end());
-    p_scenarios_.push_back(static_cast<std::int32_t>(i));
+    std::copy(s.begin(), s.end(), states + i * sd);
+    scenarios[i] = static_cast<std::int32_t>(i);
   }
   return true;
 }
@@ -514,7 +622,11 @@ int DespotPlanner::plan(const ParticleBelief& belief, const Budget& budget, int 
   }
   draw_streams(steps_left);  // a fresh K x D table of uniforms every step
   new_vnode(0, -1, 0, static_cast<std::size_t>(options_.num_scenarios));
-  init_bounds(0);
+  const auto k = static_cast<std::size_t>(options_.num_scenarios);
+  levels_[0].states.assign(particles_.states(0),
+                           particles_.states(0) + k * static_cast<std::size_t>(state_dim_));
+  levels_[0].scenarios.assign(particles_.scenarios(0), particles_.scenarios(0) + k);
+  init_bounds(0, nullptr);
 
   stats_.episodes = run_trials(budget, clock);
   stats_.action = best_root_action();

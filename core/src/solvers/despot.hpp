@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "despot_particles.hpp"
 #include "labecop/discretiser.hpp"
 #include "labecop/planner.hpp"
 #include "labecop/rng.hpp"
@@ -68,8 +69,12 @@ class DespotPlanner final : public Planner {
                         static_cast<std::size_t>(options_.num_scenarios) +
                     static_cast<std::size_t>(scenario)];
   }
-  StepResult step_det(std::span<const double> s, int action, double phi_value,
+  [[gnu::noinline]] void seed_scenario(std::int32_t scenario);
+  StepResult step_det(std::span<const double> s, int action, std::int32_t scenario, int depth,
                       std::span<double> s_next, std::span<double> o);
+  // Steps a node's particles under `action` into next_states_ and partitions
+  // them by observation into order_ / offsets_; returns the summed weighted reward.
+  double step_particles(std::size_t begin, std::size_t count, int depth, int action);
   int observation_key(ObservationBranches& branches, int action);
   double policy_value(int level, std::size_t count, int depth, int steps, int& first_action);
   void partition(std::size_t count, std::span<const std::int32_t> keys, int partitions,
@@ -82,7 +87,19 @@ class DespotPlanner final : public Planner {
   int best_root_action();  // also fills the root statistics of stats_
 
   int new_vnode(int depth, int parent_q, std::size_t particle_begin, std::size_t count);
-  void init_bounds(int v);
+  // The bounds of v from its particles (states in levels_[0]; the scenarios
+  // are consumed by the default-policy recursion).
+  struct CachedBound {
+    double value;  // the default-policy value, without the γ^t factor
+    int action;
+  };
+  void init_bounds(int v, const CachedBound* cached);
+  void record_first_step(double value, int action);
+  // Stores the particles of a node about to be expanded (see the notes in
+  // docs/solvers.md §DESPOT.8): they are the parent's, stepped again.
+  void materialise(int v);
+  void gather_partition(const std::int32_t* scenarios, std::size_t from, std::size_t to,
+                        double* states_out, std::int32_t* scenarios_out) const;
   void expand(int v);
   int trial();
   void backup(int v);
@@ -108,8 +125,15 @@ class DespotPlanner final : public Planner {
   int steps_left_ = 0;
   int lower_bound_action_;
   bool has_default_policy_;  // the model's default_policy_action gives an action
+  bool reuse_first_step_;    // see v_rollout_action_
 
   std::vector<double> streams_;  // K x D uniforms φ[k][t], see phi()
+  // The step generator seeded by φ[k][t], scenario-major (a rollout steps one
+  // scenario through consecutive depths), filled one scenario at a time when
+  // first used: reseeding costs four dependent splitmix64 rounds, and each
+  // (k, t) is stepped many times per plan.
+  std::vector<Rng> seeded_;
+  std::vector<char> seeded_ready_;
   std::vector<double> weights_;  // 1/K, K times (every particle has this weight)
   std::vector<double> discount_pow_;
 
@@ -118,12 +142,24 @@ class DespotPlanner final : public Planner {
   std::vector<std::size_t> v_particle_begin_, v_particle_count_;
   std::vector<double> v_lower_, v_upper_, v_utility_upper_, v_default_value_;
   std::vector<std::int32_t> v_default_action_;
+  // The first action of v's default-policy rollout (-1: none, or v's value
+  // came from its parent's rollout) and where the values and first actions of
+  // the rollout's branches after that action start in rollout_values_ /
+  // rollout_actions_: expanding v under that action reuses them for the
+  // children instead of running their rollouts again (docs/solvers.md §DESPOT.8).
+  std::vector<std::int32_t> v_rollout_action_, v_rollout_begin_;
+  std::vector<double> rollout_values_;
+  std::vector<std::int32_t> rollout_actions_;
+  int first_step_action_ = -1;  // of the last level-0 policy_value call
+  std::vector<double> first_step_values_;
+  std::vector<std::int32_t> first_step_actions_;
   // Action (Q) nodes; the children of q are v ids child_begin .. child_begin + count - 1.
   std::vector<std::int32_t> q_parent_v_, q_child_begin_, q_child_count_;
   std::vector<double> q_step_reward_, q_lower_, q_upper_, q_utility_upper_;
-  // The particles of all belief nodes: states and scenario ids.
-  std::vector<double> p_states_;
-  std::vector<std::int32_t> p_scenarios_;
+  // The particles of the expanded belief nodes and the root, by v_particle_begin_;
+  // a node that was never expanded has begin kNotStored.
+  static constexpr std::size_t kNotStored = static_cast<std::size_t>(-1);
+  DespotParticleStore particles_;
 
   // Expansion scratch.
   std::vector<double> next_states_, obs_, last_obs_;
