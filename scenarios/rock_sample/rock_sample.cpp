@@ -141,6 +141,7 @@ RockSample::RockSample(const RockSampleConfig& config) : config_(config) {
     east_value_[static_cast<std::size_t>(x)] =
         10.0 * std::pow(config.discount, config.size - 1 - x);
   mdp_value_ = std::make_shared<const std::vector<double>>(solve_mdp(config, grid_));
+  preferred_ = std::make_shared<const RockSamplePreferredActions>(config.size, start_, rock_pos_);
 }
 
 std::string RockSample::action_name(int action) const {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "labecop/registry.hpp"
+#include "rock_sample/preferred_actions.hpp"
 
 namespace labecop {
 
@@ -70,6 +71,9 @@ class RockSample final : public Model {
   int default_policy_action(std::span<const double>, std::span<const double>) const override {
     return -1;
   }
+  // Silver & Veness's preferred actions (preferred_actions.hpp), for POMCP's
+  // `preferred_actions` option.
+  const HistoryPolicy* history_policy() const override { return preferred_.get(); }
 
   int size() const { return config_.size; }
   int rocks() const { return config_.rocks; }
@@ -91,7 +95,8 @@ class RockSample final : public Model {
   std::vector<int> grid_;           // rock index per cell (y * size + x), -1 if none
   std::vector<double> efficiency_;  // per (cell, rock): the sensor is hot in planning loops
   std::vector<double> east_value_;  // per column
-  std::shared_ptr<const std::vector<double>> mdp_value_;  // shared by copies
+  std::shared_ptr<const std::vector<double>> mdp_value_;         // shared by copies
+  std::shared_ptr<const RockSamplePreferredActions> preferred_;  // shared by copies
 };
 
 ScenarioInfo rock_sample_info();

@@ -137,6 +137,11 @@ Tag::Tag(const TagConfig& config) : config_(config) {
       tables->moves[static_cast<std::size_t>(rob * n + opp)] = opponent_moves_from(*this, rob, opp);
   solve_mdp(*this, tables->moves, config.discount, tables->value, tables->action);
   tables_ = std::move(tables);
+  std::vector<int> next_cell(static_cast<std::size_t>(n * 4));
+  for (int c = 0; c < n; ++c)
+    for (int d = 0; d < 4; ++d)
+      next_cell[static_cast<std::size_t>(c * 4 + d)] = next_robot_cell(c, d);
+  preferred_ = std::make_shared<const TagPreferredActions>(n, std::move(next_cell));
   mode_scratch_.assign(static_cast<std::size_t>(n * n), 0.0);
 }
 

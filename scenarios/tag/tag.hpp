@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "labecop/registry.hpp"
+#include "tag/preferred_actions.hpp"
 
 namespace labecop {
 
@@ -54,6 +55,9 @@ class Tag final : public Model {
   int default_policy_action(std::span<const double> states,
                             std::span<const double> weights) const override;
   int state_policy_action(std::span<const double> s) const override;
+  // TAG only on "same cell", otherwise moves off the cell (preferred_actions.hpp),
+  // for POMCP's `preferred_actions` option.
+  const HistoryPolicy* history_policy() const override { return preferred_.get(); }
 
   int num_cells() const { return static_cast<int>(cells_.size()); }
   std::pair<int, int> cell(int index) const { return cells_[static_cast<std::size_t>(index)]; }
@@ -83,7 +87,8 @@ class Tag final : public Model {
   std::vector<std::pair<int, int>> cells_;
   std::vector<int> index_of_;  // y * width + x -> cell or -1
   std::shared_ptr<const Tables> tables_;
-  mutable std::vector<double> mode_scratch_;  // per-state weights for the mode
+  std::shared_ptr<const TagPreferredActions> preferred_;  // shared by copies
+  mutable std::vector<double> mode_scratch_;              // per-state weights for the mode
 };
 
 ScenarioInfo tag_info();

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "labecop/history_policy.hpp"
 #include "labecop/model.hpp"
 #include "labecop/rng.hpp"
 
@@ -16,12 +17,23 @@ class LeafEstimator {
  public:
   LeafEstimator(const Model& model, int max_depth);
   double operator()(std::span<const double> s, int a_prev, int depth, Rng& rng);
+  // A rollout of the same length whose actions are drawn uniformly from the
+  // policy's preferred actions (from all actions when it prefers none), for
+  // POMCP's preferred actions (docs/solvers.md §POMCP.5). `summary` is the
+  // history so far; it is extended along the rollout.
+  double preferred_rollout(const HistoryPolicy& policy, std::span<const double> s,
+                           std::span<double> summary, int depth, Rng& rng);
   void set_max_depth(int max_depth) { max_depth_ = max_depth; }
 
  private:
+  template <class ChooseAction, class Observe>
+  double rollout(std::span<const double> s, int depth, Rng& rng, ChooseAction choose,
+                 Observe observe);
+
   const Model& model_;
   int max_depth_;
   std::vector<double> s_, s_next_, o_;
+  std::vector<int> preferred_;
 };
 
 }  // namespace labecop

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "labecop/history_policy.hpp"
 #include "labecop/params.hpp"
 #include "labecop/rng.hpp"
 
@@ -142,6 +143,11 @@ class Model {
                                     std::span<const double> weights) const;
   // A policy on states (e.g. the MDP policy), or -1 when the model has none.
   virtual int state_policy_action(std::span<const double> /*s*/) const { return -1; }
+
+  // ---- [Optional] History policy (docs/solvers.md §POMCP.5) --------------
+  // Preferred actions over the action–observation history (history_policy.hpp),
+  // owned by the model; nullptr when the model has none.
+  virtual const HistoryPolicy* history_policy() const { return nullptr; }
 };
 
 // Builds model instances of one configuration (a scenario with its parameters,

@@ -57,6 +57,17 @@ PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std:
       leaf_(model, max_depth_) {
   if (num_actions_ < 1) throw Error(ErrorCode::invalid, "pomcp: the model has no actions");
   if (!(options.c >= 0.0)) throw Error(ErrorCode::config, "pomcp: c must be >= 0");
+  if (options.preferred_actions) {
+    policy_ = model.history_policy();
+    if (!policy_)
+      throw Error(ErrorCode::config,
+                  "pomcp: preferred_actions = true needs a model with a history policy; '" +
+                      model.name() + "' has none (rock_sample and tag have one)");
+    real_summary_.resize(static_cast<std::size_t>(policy_->summary_size()));
+    summary_.resize(real_summary_.size());
+    preferred_.resize(static_cast<std::size_t>(num_actions_));
+    policy_->start(real_summary_);
+  }
   tree_.num_actions = spare_.num_actions = num_actions_;
   state_.resize(static_cast<std::size_t>(model.state_dim()));
   next_state_.resize(state_.size());
@@ -66,18 +77,35 @@ PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std:
 void PomcpPlanner::reset() {
   tree_.clear();
   have_root_ = false;
+  if (policy_) policy_->start(real_summary_);
+}
+
+void PomcpPlanner::expand(int node, std::span<const double> summary) {
+  tree_.add_block(node);
+  if (!policy_) return;
+  // Silver & Veness's tree prior: the preferred actions of a new node start
+  // as if already visited preferred_count times with mean preferred_value.
+  const int n = policy_->preferred_actions(summary, preferred_);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t ha = tree_.slot(node, preferred_[static_cast<std::size_t>(i)]);
+    tree_.action_visits[ha] = options_.preferred_count;
+    tree_.action_value[ha] = options_.preferred_value;
+  }
 }
 
 double PomcpPlanner::leaf_value(std::span<const double> s, int a_prev, int depth) {
   // Past the run's last step the run really ends: 0 (docs/solvers.md §Shared.3, decision J1).
   if (depth > steps_left_) return 0.0;
+  if (policy_) return leaf_.preferred_rollout(*policy_, s, summary_, depth, rng_);
   return leaf_(s, a_prev, depth, rng_);
 }
 
 int PomcpPlanner::select_action(int node) {
-  if (tree_.block[static_cast<std::size_t>(node)] < 0) tree_.add_block(node);
-  const double log_total =
-      std::log(static_cast<double>(tree_.visits[static_cast<std::size_t>(node)]));
+  if (tree_.block[static_cast<std::size_t>(node)] < 0) expand(node, summary_);
+  // N(h) = 0 only at a node's first visit, where every action without a
+  // prior scores +inf; the floor keeps prior actions' scores finite.
+  const double log_total = std::log(
+      static_cast<double>(std::max<std::int64_t>(tree_.visits[static_cast<std::size_t>(node)], 1)));
   tree_search::RandomArgmax best;
   for (int a = 0; a < num_actions_; ++a) {
     const std::size_t ha = tree_.slot(node, a);
@@ -92,6 +120,7 @@ int PomcpPlanner::select_action(int node) {
 void PomcpPlanner::simulate(std::span<const double> root_state) {
   std::copy(root_state.begin(), root_state.end(), state_.begin());
   path_.clear();
+  if (policy_) std::copy(real_summary_.begin(), real_summary_.end(), summary_.begin());
   int node = 0, depth = 1, a_prev = -1;
   double tail = 0.0;
   for (;;) {
@@ -103,6 +132,7 @@ void PomcpPlanner::simulate(std::span<const double> root_state) {
     const std::size_t ha = tree_.slot(node, a);
     const StepResult r = model_.step(state_, a, rng_, next_state_, obs_);
     path_.push_back({node, a, r.reward});
+    if (policy_) policy_->extend(summary_, a, obs_);
     const auto found = tree_.branches[ha].find_or_add(discretiser_, a, obs_);
     stats_.max_depth_reached = std::max(stats_.max_depth_reached, depth + 1);
     if (found.created) {
@@ -139,8 +169,8 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
   leaf_.set_max_depth(depth_limit_);
   if (!options_.reuse_tree || !have_root_) {
     tree_.clear();
-    tree_.add_block(
-        tree_.add_node());  // the root, with all its action children (docs/solvers.md §POMCP.2)
+    expand(tree_.add_node(),
+           real_summary_);  // the root, with all its action children (docs/solvers.md §POMCP.2)
     have_root_ = true;
   }
   sampler_.prepare(belief);
@@ -170,6 +200,7 @@ int PomcpPlanner::plan(const ParticleBelief& belief, const Budget& budget, int s
 void PomcpPlanner::update(int action, std::span<const double> o, const ParticleBelief&) {
   // The root particles of the next step are always the SIR belief handed to
   // plan(); reuse keeps only the matched subtree's statistics (docs/solvers.md §POMCP.4).
+  if (policy_ && action >= 0 && action < num_actions_) policy_->extend(real_summary_, action, o);
   if (!options_.reuse_tree || !have_root_ || action < 0 || action >= num_actions_) {
     have_root_ = false;
     return;
@@ -201,7 +232,15 @@ const ParamBinder<PomcpOptions>& pomcp_params() {
           .boolean(&PomcpOptions::reuse_tree, "reuse_tree",
                    "keep the subtree of the executed action and observation between steps (its "
                    "statistics only; root particles always come from the belief filter)")
-          .group(&PomcpOptions::discretisation, discretisation_params());
+          .group(&PomcpOptions::discretisation, discretisation_params())
+          .boolean(&PomcpOptions::preferred_actions, "preferred_actions",
+                   "Silver & Veness's domain knowledge from the model's history policy: "
+                   "rollouts among its preferred actions and a prior on new nodes (needs a "
+                   "model with one: rock_sample, tag)")
+          .integer(&PomcpOptions::preferred_count, "preferred_count",
+                   "prior visit count of a new node's preferred actions (n_init)", 0)
+          .real(&PomcpOptions::preferred_value, "preferred_value",
+                "prior mean value of a new node's preferred actions (v_init)");
   return binder;
 }
 

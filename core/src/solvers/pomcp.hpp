@@ -18,6 +18,12 @@ struct PomcpOptions {
   int max_depth = 0;        // 0: default_max_depth(discount)
   bool reuse_tree = false;  // keep the matched subtree's statistics between real steps
   DiscretiserConfig discretisation;
+  // Silver & Veness's domain knowledge through the model's history policy
+  // (docs/solvers.md §POMCP.5): preferred rollouts, and new nodes whose
+  // preferred actions start at N = preferred_count, V = preferred_value.
+  bool preferred_actions = false;
+  int preferred_count = 10;
+  double preferred_value = 1.0;
 };
 
 class PomcpPlanner final : public Planner {
@@ -71,6 +77,7 @@ class PomcpPlanner final : public Planner {
   };
 
   void simulate(std::span<const double> root_state);
+  void expand(int node, std::span<const double> summary);
   int select_action(int node);
   double leaf_value(std::span<const double> s, int a_prev, int depth);
   void keep_subtree(int new_root);
@@ -83,6 +90,10 @@ class PomcpPlanner final : public Planner {
   Rng rng_;
   ObservationDiscretiser discretiser_;
   LeafEstimator leaf_;
+  const HistoryPolicy* policy_ = nullptr;  // set when options.preferred_actions
+  std::vector<double> real_summary_;       // the real history, for the root
+  std::vector<double> summary_;            // the current simulation's history
+  std::vector<int> preferred_;
   Tree tree_, spare_;  // spare_: compaction target when the tree is reused
   bool have_root_ = false;
   tree_search::RootSampler sampler_;

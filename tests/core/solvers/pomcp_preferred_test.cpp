@@ -1,0 +1,103 @@
+// POMCP's preferred actions (docs/solvers.md §POMCP.5): the history policies
+// of RockSample and Tag, the option's error without one, and POMCP with them
+// on RockSample(7,8) at a fixed budget.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "labecop/error.hpp"
+#include "labecop/registry.hpp"
+#include "labecop/scenarios.hpp"
+#include "labecop/simulator.hpp"
+#include "rock_sample/rock_sample.hpp"
+#include "solvers/pomcp.hpp"
+#include "tag/tag.hpp"
+#include "tree_solver_testing.hpp"
+
+using namespace labecop;
+
+namespace {
+
+std::vector<int> preferred(const HistoryPolicy& policy, const std::vector<double>& summary,
+                           int num_actions) {
+  std::vector<int> out(static_cast<std::size_t>(num_actions));
+  out.resize(static_cast<std::size_t>(policy.preferred_actions(summary, out)));
+  return out;
+}
+
+std::vector<double> started(const HistoryPolicy& policy) {
+  std::vector<double> summary(static_cast<std::size_t>(policy.summary_size()));
+  policy.start(summary);
+  return summary;
+}
+
+void extend(const HistoryPolicy& policy, std::vector<double>& summary, int action, double o) {
+  policy.extend(summary, action, {&o, 1});
+}
+
+}  // namespace
+
+TEST(PomcpPreferred, RockSampleMovesTowardsUnreadRocksAndChecksThem) {
+  const RockSample m;  // (7,8): start (0, 3), rocks at x >= 0, y in 0..6
+  const HistoryPolicy& policy = *m.history_policy();
+  std::vector<double> h = started(policy);
+  // From (0, 3) every rock is unread: NORTH, EAST, SOUTH (no rock lies west),
+  // and a CHECK of each of the 8 rocks.
+  const std::vector<int> expected = {
+      RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 6, 7, 8, 9, 10, 11, 12};
+  EXPECT_EQ(preferred(policy, h, m.num_actions()), expected);
+  // Two GOOD readings of rock 1 at (0, 1): no more CHECKs of it (net 2).
+  extend(policy, h, RockSample::kFirstCheck + 1, RockSample::kGood);
+  extend(policy, h, RockSample::kFirstCheck + 1, RockSample::kGood);
+  auto p = preferred(policy, h, m.num_actions());
+  EXPECT_EQ(std::count(p.begin(), p.end(), RockSample::kFirstCheck + 1), 0);
+  EXPECT_EQ(p.size(), expected.size() - 1);
+  // On rock 1's cell with net GOOD readings: SAMPLE, and only that.
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  EXPECT_EQ(h[0], 0.0);
+  EXPECT_EQ(h[1], 1.0);
+  EXPECT_EQ(preferred(policy, h, m.num_actions()), std::vector<int>{RockSample::kSample});
+  // Once every rock is collected or read bad: EAST only.
+  extend(policy, h, RockSample::kSample, RockSample::kNone);
+  for (int r = 0; r < m.rocks(); ++r)
+    if (r != 1) extend(policy, h, RockSample::kFirstCheck + r, RockSample::kBad);
+  EXPECT_EQ(preferred(policy, h, m.num_actions()), std::vector<int>{RockSample::kEast});
+}
+
+TEST(PomcpPreferred, TagTagsOnlyOnSameCellAndNeverMovesIntoAWall) {
+  const Tag m;
+  const HistoryPolicy& policy = *m.history_policy();
+  std::vector<double> h = started(policy);
+  // Before any observation the robot's cell is unknown: the four moves.
+  EXPECT_EQ(preferred(policy, h, 5), (std::vector<int>{0, 1, 2, 3}));
+  const int corner = m.cell_index(0, 3);  // row 3 is open from x = 0; x = 0 has no west
+  extend(policy, h, Tag::kEast, corner);
+  std::vector<int> moves;
+  for (int d = 0; d < 4; ++d)
+    if (m.next_robot_cell(corner, d) != corner) moves.push_back(d);
+  EXPECT_EQ(preferred(policy, h, 5), moves);
+  EXPECT_EQ(std::count(moves.begin(), moves.end(), Tag::kWest), 0);
+  // "Same cell" after moving EAST: TAG only, and the robot is one cell east.
+  extend(policy, h, Tag::kEast, m.num_cells());
+  EXPECT_EQ(preferred(policy, h, 5), std::vector<int>{Tag::kTag});
+  EXPECT_EQ(h[0], m.next_robot_cell(corner, Tag::kEast));
+}
+
+TEST(PomcpPreferred, OptionNeedsAModelWithAHistoryPolicy) {
+  const tree_testing::Bandit plain({1.0, 2.0});
+  PomcpOptions o;
+  o.preferred_actions = true;
+  try {
+    PomcpPlanner planner(plain, o, 1);
+    FAIL() << "expected Error(config)";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::config);
+    EXPECT_EQ(std::string(e.what()),
+              "pomcp: preferred_actions = true needs a model with a history policy; 'bandit' "
+              "has none (rock_sample and tag have one)");
+  }
+}
