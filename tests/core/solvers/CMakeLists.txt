@@ -9,4 +9,5 @@ labecop_add_gtests(solvers
     pomcpow_test "Pomcpow.TigerListensUntilConfidentThenOpensTheRightDoor:Pomcpow.BeatsTheBestOpenLoopPolicyOnLightDark1D"
     despot_test "Despot.TigerListensUntilConfidentThenOpensTheRightDoor:Despot.RockSample7x8CheapBudget:Despot.TagCheapBudget:Despot.BeatsTheBestOpenLoopPolicyOnLightDark1D"
     labecop_light_dark_test "*"
-    pomcp_rock_sample_test "*")
+    pomcp_rock_sample_test "*"
+    pomcp_preferred_test "PomcpPreferred.TagReachesThePublishedLevelAtAThousandEpisodes")

@@ -101,3 +101,39 @@ TEST(PomcpPreferred, OptionNeedsAModelWithAHistoryPolicy) {
               "has none (rock_sample and tag have one)");
   }
 }
+
+// Tag at 1000 episodes per step, c 10, grid width 1, 20 seeded runs. Without
+// preferred actions POMCP gets −14.66 ± 1.46 here (100 runs; docs/results.md):
+// its random rollouts TAG blindly at −10 a time. With them (TAG only on "same
+// cell") the CLI's 30 runs give −6.56 ± 2.14, level with the published POMCP
+// (about −7.1). The bound −10 fails if the rollouts or the prior stop using
+// the history (the robot's cell and the last observation).
+TEST(PomcpPreferred, TagReachesThePublishedLevelAtAThousandEpisodes) {
+  Registry registry;
+  register_native_scenarios(registry);
+  ModelSpec spec;
+  spec.scenario = "tag";
+  const auto model = registry.make_model(spec)->create();
+  Params p;
+  p.set("c", 10.0);
+  p.set("discretisation.kind", std::string("grid"));
+  p.set("discretisation.width", 1.0);
+  p.set("preferred_actions", true);
+  constexpr int kRuns = 20;
+  std::vector<double> returns;
+  double steps = 0;
+  for (int i = 0; i < kRuns; ++i) {
+    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
+    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
+    SimOptions o;
+    o.budget.episodes = 1000;
+    const RunResult r = simulate_run(*model, *planner, o, run_seed);
+    ASSERT_NE(r.terminal_reason, "error") << r.error;
+    returns.push_back(r.discounted_return);
+    steps += r.steps;
+  }
+  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  std::printf("POMCP Tag, preferred actions, 1000 episodes/step: %.2f +- %.2f over %d runs\n",
+              s.mean, s.ci95, s.runs);
+  EXPECT_GT(s.mean - s.ci95, -10.0);
+}
