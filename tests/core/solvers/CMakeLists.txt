@@ -10,4 +10,5 @@ labecop_add_gtests(solvers
     despot_test "Despot.TigerListensUntilConfidentThenOpensTheRightDoor:Despot.RockSample7x8CheapBudget:Despot.TagCheapBudget:Despot.BeatsTheBestOpenLoopPolicyOnLightDark1D"
     labecop_light_dark_test "*"
     pomcp_rock_sample_test "*"
-    exploration_test "Solvers/SenseThenGuessRuns.*")
+    exploration_test "Solvers/SenseThenGuessRuns.*"
+    pomcp_preferred_test "PomcpPreferred.TagReachesThePublishedLevelAtAThousandEpisodes")
