@@ -5,6 +5,8 @@ packages=(build-essential cmake ninja-build pkg-config git
           libeigen3-dev libode-dev libfcl-dev libtomlplusplus-dev liblua5.4-dev
           nlohmann-json3-dev libcli11-dev libfmt-dev
           googletest libgtest-dev libbenchmark-dev python3
+          # the sharded-experiment recipe of docs/cluster.md and its test
+          parallel
           # the sanitizer stage (scripts/sanitize.sh): clang with libFuzzer and the sanitizer
           # run-times (libclang-rt-14-dev), llvm-symbolizer for readable stacks (llvm-14)
           clang libclang-rt-14-dev llvm-14)

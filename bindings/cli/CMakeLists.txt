@@ -11,10 +11,12 @@ add_executable(labecop-cli
   cmd_check.cpp
   cmd_list.cpp
   cmd_run.cpp
+  cmd_summarize.cpp
   cmd_version.cpp
   display_width.cpp
   json_text.cpp
   options.cpp
+  paired_table.cpp
   progress.cpp
   summary.cpp
   summary_table.cpp)

@@ -46,7 +46,11 @@ int run(lbc_experiment* e, const RunOptions& o) {
   }
   // Printing the summary calls the ABI again, which replaces the last error.
   const std::string run_error = status != LBC_OK ? lbc_last_error()->message : "";
-  print_summary(e, !o.format.empty() ? o.format : isatty(STDOUT_FILENO) ? "table" : "json");
+  print_summary(e,
+                !o.format.empty()       ? o.format
+                : isatty(STDOUT_FILENO) ? "table"
+                                        : "json",
+                o.paired);
   if (status == LBC_OK) return 0;
   std::fprintf(stderr, "labecop-cli: %s\n", run_error.c_str());
   return 1;

@@ -16,6 +16,7 @@ struct Command {
 Command add_run_command(CLI::App& app, const std::string& command_line);
 Command add_check_command(CLI::App& app, const std::string& command_line);
 Command add_list_command(CLI::App& app);
+Command add_summarize_command(CLI::App& app);
 
 // labecop-cli --version: the CLI's and the library's versions and build.
 int print_version();

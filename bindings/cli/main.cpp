@@ -20,6 +20,7 @@ const char* const kSynopsis =
     "usage: labecop-cli FILE.toml [options]          run the experiment (same as 'run')\n"
     "       labecop-cli run FILE.toml [options]      run the experiment the file describes\n"
     "       labecop-cli check FILE.toml [options]    validate the file (and the script it names)\n"
+    "       labecop-cli summarize FILES... [options] summarise result files without running\n"
     "       labecop-cli list [--format table|json]   scenarios and solvers with their parameters\n"
     "       labecop-cli --version | --help\n";
 
@@ -69,9 +70,9 @@ int main(int argc, char** argv) {
   bool version = false;
   app.add_flag("--version", version, "the CLI's and the library's versions");
   const std::string command_line = joined(argc, argv);
-  const std::vector<cli::Command> commands = {cli::add_run_command(app, command_line),
-                                              cli::add_check_command(app, command_line),
-                                              cli::add_list_command(app)};
+  const std::vector<cli::Command> commands = {
+      cli::add_run_command(app, command_line), cli::add_check_command(app, command_line),
+      cli::add_summarize_command(app), cli::add_list_command(app)};
   app.require_subcommand(0, 1);
 
   std::vector<std::string> words = command_words(argc, argv);
@@ -79,7 +80,8 @@ int main(int argc, char** argv) {
   if (!words[0].starts_with('-') &&
       std::none_of(commands.begin(), commands.end(),
                    [&](const cli::Command& c) { return c.app->get_name() == words[0]; }))
-    return usage_error("unknown command '" + words[0] + "' (commands: run, check, list)");
+    return usage_error("unknown command '" + words[0] +
+                       "' (commands: run, check, summarize, list)");
   std::reverse(words.begin(), words.end());  // CLI11 takes them last first
   try {
     app.parse(words);
@@ -93,7 +95,7 @@ int main(int argc, char** argv) {
     if (version) return cli::print_version();
     for (const auto& c : commands)
       if (c.app->parsed()) return c.run();
-    return usage_error("no command given (commands: run, check, list)");
+    return usage_error("no command given (commands: run, check, summarize, list)");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "labecop-cli: %s\n", e.what());
     return 1;

@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "abi_text.hpp"
 
@@ -91,6 +93,47 @@ void add_selection_options(CLI::App& command, RunOptions& o) {
       });
 }
 
+// "K/N" or "A:B": two whole numbers around sep.
+std::pair<std::int64_t, std::int64_t> parse_pair(const std::string& flag, const std::string& text,
+                                                 char sep, const std::string& shape) {
+  const std::size_t at = text.find(sep);
+  if (at == std::string::npos)
+    throw CLI::ValidationError(flag + " needs " + shape + ", got '" + text + "'");
+  return {parse_whole_number<std::int64_t>(flag, text.substr(0, at)),
+          parse_whole_number<std::int64_t>(flag, text.substr(at + 1))};
+}
+
+void add_share_options(CLI::App& command, RunOptions& o) {
+  command
+      .add_option_function<std::string>(
+          "--shard",
+          [&o](const std::string& text) {
+            std::tie(o.shard_index, o.shard_count) = parse_pair("--shard", text, '/', "K/N");
+            if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count)
+              throw CLI::ValidationError("--shard needs K/N with 1 <= K <= N, got '" + text + "'");
+          },
+          "run only shard K of N: the (point, run) pairs numbered K-1 modulo N")
+      ->type_name("K/N")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  command
+      .add_option_function<std::string>(
+          "--run-range",
+          [&o](const std::string& text) {
+            std::tie(o.run_from, o.run_to) = parse_pair("--run-range", text, ':', "A:B");
+            if (o.run_to <= o.run_from)
+              throw CLI::ValidationError("--run-range needs A:B with A < B (runs A to B-1), got '" +
+                                         text + "'");
+          },
+          "run only runs A to B-1 (run indices from 0)")
+      ->type_name("A:B")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  command
+      .add_option("--point", o.points,
+                  "run only this sweep point, by index from 0 or label (repeatable)")
+      ->type_name("P")
+      ->allow_extra_args(false);
+}
+
 void add_output_options(CLI::App& command, RunOptions& o) {
   command
       .add_option("--out", o.out, "per-run records (JSON Lines if PATH ends in .jsonl, else CSV)")
@@ -113,6 +156,7 @@ void add_output_options(CLI::App& command, RunOptions& o) {
   command.add_flag("--resume", o.resume, "skip the runs already in --out");
   add_format_option(command, o.format, {"table", "json", "csv"},
                     "summary on stdout: table (default on a terminal), json, csv");
+  add_paired_flag(command, o.paired);
   command.add_flag("-q,--quiet", o.quiet, "no progress on stderr");
   command.add_flag("--progress", o.progress, "progress on stderr even when it is not a terminal");
 }
@@ -140,6 +184,10 @@ int open_experiment(const RunOptions& o, lbc_experiment** out) {
       (s = lbc_experiment_set_trace(e, o.trace.c_str(), o.trace_particles)) != LBC_OK)
     return s;
   if ((s = lbc_experiment_set_resume(e, o.resume ? 1 : 0)) != LBC_OK) return s;
+  if ((s = lbc_experiment_set_shard(e, o.shard_index, o.shard_count)) != LBC_OK) return s;
+  if ((s = lbc_experiment_set_run_range(e, o.run_from, o.run_to)) != LBC_OK) return s;
+  for (const auto& point : o.points)
+    if ((s = lbc_experiment_select_point(e, point.c_str())) != LBC_OK) return s;
   return lbc_experiment_set_command_line(e, o.command_line.c_str());
 }
 
@@ -159,10 +207,16 @@ void add_format_option(CLI::App& command, std::string& format,
       });
 }
 
+void add_paired_flag(CLI::App& command, bool& paired) {
+  command.add_flag("--paired", paired,
+                   "also the paired comparison of every two solvers over their common runs");
+}
+
 void add_run_options(CLI::App& command, RunOptions& o) {
   command.add_option("FILE.toml", o.file, "the experiment file")->type_name("")->required();
   add_budget_options(command, o);
   add_selection_options(command, o);
+  add_share_options(command, o);
   add_output_options(command, o);
 }
 

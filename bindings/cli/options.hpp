@@ -24,7 +24,12 @@ struct RunOptions {
   std::string trace;
   std::int64_t trace_particles = 100;
   bool resume = false;
-  std::string format;  // table, json or csv; empty: table on a terminal, else json
+  // This session's share (docs/cluster.md): --shard K/N, --run-range A:B, --point.
+  std::int64_t shard_index = 1, shard_count = 1;
+  std::int64_t run_from = 0, run_to = -1;
+  std::vector<std::string> points;
+  bool paired = false;  // --paired: the paired comparison table after the summary
+  std::string format;   // table, json or csv; empty: table on a terminal, else json
   bool quiet = false;
   bool progress = false;
   std::string command_line;  // recorded in the result file's meta record
@@ -32,6 +37,9 @@ struct RunOptions {
 
 // Adds FILE.toml and the shared options to a run-like command.
 void add_run_options(CLI::App& command, RunOptions& options);
+
+// Adds --paired (the paired comparison of every two solvers) to a command.
+void add_paired_flag(CLI::App& command, bool& paired);
 
 // Adds --format with the formats a command supports ("table", "json", ...).
 void add_format_option(CLI::App& command, std::string& format,

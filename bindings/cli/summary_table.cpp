@@ -15,17 +15,6 @@ namespace cli {
 
 namespace {
 
-struct Column {
-  std::string header;
-  std::size_t width;  // at least this many columns, more when a cell needs them
-  bool right_aligned;
-  std::vector<std::string> cells;
-};
-
-std::string fixed(double x, int decimals) {
-  return std::isfinite(x) ? fmt::format("{:.{}f}", x, decimals) : "-";
-}
-
 void print_model_line(const lbc_experiment* e) {
   std::string summary;
   if (read_text([e](char* b, std::size_t c,
@@ -50,6 +39,7 @@ std::vector<Column> summary_columns(const std::vector<lbc_result_row>& rows) {
   columns.push_back({"runs", 5, true, {}});
   if (failures) columns.push_back({"failed", 6, true, {}});
   columns.push_back({"mean ± 95% CI", 21, true, {}});
+  columns.push_back({"se", 7, true, {}});
   columns.push_back({"std", 9, true, {}});
   columns.push_back({"steps", 7, true, {}});
   columns.push_back({"episodes/step", 13, true, {}});
@@ -61,12 +51,20 @@ std::vector<Column> summary_columns(const std::vector<lbc_result_row>& rows) {
     (cell++)->cells.push_back(fmt::format("{}", r.runs));
     if (failures) (cell++)->cells.push_back(fmt::format("{}", r.failed));
     (cell++)->cells.push_back(fixed(r.mean, 3) + " ± " + fixed(r.ci95, 3));
+    // The standard error from the row's own n and std (lbc_result_row has no se).
+    (cell++)->cells.push_back(fixed(r.std / std::sqrt(static_cast<double>(r.runs)), 3));
     (cell++)->cells.push_back(fixed(r.std, 3));
     (cell++)->cells.push_back(fixed(r.mean_steps, 1));
     (cell++)->cells.push_back(fixed(r.mean_episodes_per_step, 1));
     (cell++)->cells.push_back(fixed(r.mean_plan_time_s, 4));
   }
   return columns;
+}
+
+}  // namespace
+
+std::string fixed(double x, int decimals) {
+  return std::isfinite(x) ? fmt::format("{:.{}f}", x, decimals) : "-";
 }
 
 void print_columns(std::vector<Column> columns, std::size_t n_rows) {
@@ -87,8 +85,6 @@ void print_columns(std::vector<Column> columns, std::size_t n_rows) {
   for (std::size_t row = 0; row < n_rows; ++row)
     print_line([row](const Column& c) -> const std::string& { return c.cells[row]; });
 }
-
-}  // namespace
 
 void print_summary_table(const lbc_experiment* e, const std::vector<lbc_result_row>& rows) {
   print_model_line(e);

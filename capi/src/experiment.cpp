@@ -47,6 +47,18 @@ int add_override(lbc_experiment* e, const char* key, T value, const char* origin
   return add_override(e, labecop::Override{key, labecop::ConfigValue(value), origin});
 }
 
+// The paired comparisons of the experiment's last results, written by `text`.
+template <class Text>
+int paired_text(const lbc_experiment* experiment, const char* function, Text text, char* buf,
+                size_t capacity, size_t* needed) {
+  if (!experiment) return invalid(std::string(function) + ": experiment is NULL");
+  if (!experiment->result || !experiment->plan)
+    return invalid(std::string(function) + ": the experiment has not run");
+  const auto pairs =
+      labecop::paired_comparisons(*experiment->plan, experiment->result->runs, experiment->solvers);
+  return copy_text(text(pairs), buf, capacity, needed);
+}
+
 }  // namespace
 
 extern "C" {
@@ -217,6 +229,10 @@ LBC_API int lbc_experiment_run(lbc_experiment* experiment, lbc_progress_fn progr
                                void* payload) {
   return guard([&] {
     if (!experiment) return invalid("lbc_experiment_run: experiment is NULL");
+    if (experiment->from_results)
+      return invalid(
+          "lbc_experiment_run: the experiment was opened from result files; open its TOML file "
+          "to run it");
     experiment->result.reset();
     const labecop::ExperimentPlan& plan = loaded_plan(experiment);
     experiment->cancel = false;
@@ -227,6 +243,11 @@ LBC_API int lbc_experiment_run(lbc_experiment* experiment, lbc_progress_fn progr
     options.trace_particles = experiment->trace_particles;
     options.command_line = experiment->command_line;
     options.cancel = &experiment->cancel;
+    options.shard_index = experiment->shard_index;
+    options.shard_count = experiment->shard_count;
+    options.run_from = experiment->run_from;
+    options.run_to = experiment->run_to;
+    options.points = experiment->points;
     if (progress) {
       options.progress = [progress, payload](const labecop::Progress& p) {
         lbc_progress c{};
@@ -348,6 +369,78 @@ LBC_API int lbc_experiment_result(const lbc_experiment* experiment, size_t index
     row->median_episodes_per_step = s.median_episodes_per_step;
     row->mean_plan_time_s = s.mean_plan_time_s;
     return LBC_OK;
+  });
+}
+
+LBC_API int lbc_experiment_set_shard(lbc_experiment* experiment, int64_t index, int64_t count) {
+  if (!experiment) return invalid("lbc_experiment_set_shard: experiment is NULL");
+  if (count < 1 || index < 1 || index > count)
+    return invalid("lbc_experiment_set_shard: shard " + std::to_string(index) + " of " +
+                   std::to_string(count) + ": needs 1 <= index <= count");
+  experiment->shard_index = index;
+  experiment->shard_count = count;
+  return LBC_OK;
+}
+
+LBC_API int lbc_experiment_set_run_range(lbc_experiment* experiment, int64_t from, int64_t to) {
+  if (!experiment) return invalid("lbc_experiment_set_run_range: experiment is NULL");
+  if (from < 0 || (to >= 0 && to <= from))
+    return invalid("lbc_experiment_set_run_range: runs " + std::to_string(from) + " to " +
+                   std::to_string(to) + ": needs 0 <= from < to (to < 0: no end)");
+  experiment->run_from = from;
+  experiment->run_to = to;
+  return LBC_OK;
+}
+
+LBC_API int lbc_experiment_select_point(lbc_experiment* experiment, const char* index_or_label) {
+  return guard([&] {
+    if (!experiment || !index_or_label)
+      return invalid("lbc_experiment_select_point: experiment or point is NULL");
+    experiment->points.emplace_back(index_or_label);
+    return LBC_OK;
+  });
+}
+
+LBC_API int lbc_experiment_open_results(lbc_experiment** out, const char* const* paths,
+                                        size_t count) {
+  return guard([&] {
+    if (!out) return invalid("lbc_experiment_open_results: out is NULL");
+    *out = nullptr;
+    if (!paths || count == 0) return invalid("lbc_experiment_open_results: no result file given");
+    std::vector<std::string> files;
+    for (size_t i = 0; i < count; ++i) {
+      if (!paths[i])
+        return invalid("lbc_experiment_open_results: paths[" + std::to_string(i) + "] is NULL");
+      files.emplace_back(paths[i]);
+    }
+    labecop::MergedResults merged = labecop::merge_result_files(registry(), files);
+    std::unique_ptr<lbc_experiment> e(new lbc_experiment);
+    e->path = files.front();
+    e->text = merged.plan.effective_toml();
+    e->from_results = true;
+    for (const std::string& w : merged.warnings) e->report += "warning: " + w + "\n";
+    e->plan = std::move(merged.plan);
+    e->result = std::move(merged.result);
+    *out = e.release();
+    return LBC_OK;
+  });
+}
+
+LBC_API int lbc_experiment_paired_json(const lbc_experiment* experiment, char* buf, size_t capacity,
+                                       size_t* needed) {
+  return guard([&] {
+    return paired_text(
+        experiment, "lbc_experiment_paired_json",
+        [](const auto& p) { return labecop::paired_json(p); }, buf, capacity, needed);
+  });
+}
+
+LBC_API int lbc_experiment_paired_csv(const lbc_experiment* experiment, char* buf, size_t capacity,
+                                      size_t* needed) {
+  return guard([&] {
+    return paired_text(
+        experiment, "lbc_experiment_paired_csv",
+        [](const auto& p) { return labecop::paired_csv(p); }, buf, capacity, needed);
   });
 }
 

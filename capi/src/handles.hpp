@@ -54,6 +54,10 @@ struct lbc_experiment {
   std::string trace_path;
   std::size_t trace_particles = 100;
   std::string command_line;
+  std::int64_t shard_index = 1, shard_count = 1;  // lbc_experiment_set_shard
+  std::int64_t run_from = 0, run_to = -1;         // lbc_experiment_set_run_range
+  std::vector<std::string> points;                // lbc_experiment_select_point
+  bool from_results = false;                      // opened by lbc_experiment_open_results
   std::atomic<bool> cancel{false};
   std::string report;  // rendered diagnostics of the last validation
   // Host models bound by name ([model] host = "NAME"): a copy of the

@@ -21,6 +21,17 @@ if(Python3_Interpreter_FOUND AND TARGET labecop-cli AND LABECOP_WITH_LUA)
   endforeach()
 endif()
 
+# Shards (the GNU parallel recipe of docs/cluster.md), summarize and paired
+# comparisons.
+if(Python3_Interpreter_FOUND AND TARGET labecop-cli)
+  foreach(case parallel_recipe share_options summarize_checks paired_hand_made)
+    add_test(NAME cli_shards_${case}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_shards_test.py
+                     $<TARGET_FILE:labecop-cli> ${CMAKE_SOURCE_DIR} ${case})
+    set_tests_properties(cli_shards_${case} PROPERTIES TIMEOUT 300)
+  endforeach()
+endif()
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 if(cli_tests)
   set_property(TEST ${cli_tests} APPEND PROPERTY LABELS unit cli)

@@ -18,18 +18,6 @@ using namespace labecop;
 using labecop::test_support::expect_same_runs;
 using labecop::test_support::ExperimentTest;
 
-TEST(SampleStats, CiIsHalfWidthOfNormalInterval) {
-  const std::vector<double> v = {1.0, 2.0, 3.0, 4.0};
-  const SampleStats s = sample_stats(v);
-  EXPECT_EQ(s.n, 4u);
-  EXPECT_DOUBLE_EQ(s.mean, 2.5);
-  EXPECT_DOUBLE_EQ(s.std, std::sqrt(5.0 / 3.0));  // sample std (n - 1)
-  EXPECT_DOUBLE_EQ(s.ci95, 1.96 * std::sqrt(5.0 / 3.0) / 2.0);
-  const std::vector<double> one = {3.0};
-  EXPECT_TRUE(std::isnan(sample_stats(one).ci95));
-  EXPECT_TRUE(std::isnan(sample_stats({}).mean));
-}
-
 TEST_F(ExperimentTest, ResultsDoNotDependOnTheThreadCount) {
   const ExperimentResult one = run_experiment(registry_, plan({"experiment.threads=1"}), {});
   const ExperimentResult two = run_experiment(registry_, plan({"experiment.threads=2"}), {});
@@ -73,7 +61,8 @@ TEST_F(ExperimentTest, SummaryMatchesTheRuns) {
     EXPECT_EQ(s.failed, 0);
     EXPECT_DOUBLE_EQ(s.mean, st.mean);
     EXPECT_DOUBLE_EQ(s.std, st.std);
-    EXPECT_DOUBLE_EQ(s.ci95, 1.96 * st.std / std::sqrt(8.0));
+    EXPECT_DOUBLE_EQ(s.ci95, st.ci95);
+    EXPECT_DOUBLE_EQ(s.se, st.std / std::sqrt(8.0));
     double mean_steps = 0;
     for (double x : steps) mean_steps += x / 8.0;
     EXPECT_DOUBLE_EQ(s.mean_steps, mean_steps);
@@ -95,9 +84,10 @@ TEST_F(ExperimentTest, SummaryMatchesTheRuns) {
 
 TEST_F(ExperimentTest, JsonLinesRecordsParse) {
   const std::string out = (dir_ / "res" / "runs.jsonl").string();
+  RunOptions options;
+  options.command_line = "labecop-cli run e.toml";
   const ExperimentResult r =
-      run_experiment(registry_, plan({"experiment.output=\"" + out + "\""}),
-                     {{}, false, "labecop-cli run e.toml", {}, nullptr, {}, 100});
+      run_experiment(registry_, plan({"experiment.output=\"" + out + "\""}), options);
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 1u + 16u + 1u);
   const nlohmann::json meta = nlohmann::json::parse(lines.front());

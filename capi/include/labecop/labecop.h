@@ -517,7 +517,7 @@ LBC_API int lbc_experiment_summary_json(const lbc_experiment* experiment, char* 
    csv: a header line, then one line per row of lbc_experiment_result, every
    line ending in '\n'. The columns: point, solver, solver_name, runs, failed,
    mean, ci95, std, mean_undiscounted, mean_steps, mean_episodes_per_step,
-   median_episodes_per_step, mean_plan_time_s. A field with a comma, a quote or
+   median_episodes_per_step, mean_plan_time_s, se. A field with a comma, a quote or
    a line break is quoted (quotes doubled, line breaks turned into spaces);
    NaN is an empty field.
    Nullable: buf when capacity is 0; needed.
@@ -549,7 +549,7 @@ typedef struct lbc_result_row {
   int64_t runs;            /* runs without error: the n of the statistics */
   int64_t failed;
   double mean; /* mean discounted return */
-  double ci95; /* 1.96 * std / sqrt(runs); NaN with fewer than 2 runs */
+  double ci95; /* t(0.975, runs-1) * std / sqrt(runs) (docs/results.md); NaN below 2 runs */
   double std;
   double mean_undiscounted;
   double mean_steps;
@@ -568,6 +568,47 @@ LBC_API int lbc_experiment_result_count(const lbc_experiment* experiment, size_t
    Errors: LBC_EINVAL (NULL, not run, index out of range). */
 LBC_API int lbc_experiment_result(const lbc_experiment* experiment, size_t index,
                                   lbc_result_row* row);
+
+/* ---- shards and merged result files (docs/cluster.md) ---------------------- */
+
+/* Runs only shard index of count (1 <= index <= count): the (point, run)
+   pairs numbered index-1 modulo count, every solver of a pair together.
+   Errors: LBC_EINVAL (NULL, index or count out of range). */
+LBC_API int lbc_experiment_set_shard(lbc_experiment* experiment, int64_t index, int64_t count);
+
+/* Runs only runs from to to-1 (0 <= from < to; to < 0: to the last run).
+   Errors: LBC_EINVAL (NULL, a range out of order). */
+LBC_API int lbc_experiment_set_run_range(lbc_experiment* experiment, int64_t from, int64_t to);
+
+/* Runs only this sweep point, by index (from 0, "3") or label ("light=2");
+   repeatable. Errors: LBC_EINVAL. An unknown point fails lbc_experiment_run
+   with LBC_ENOTFOUND. */
+LBC_API int lbc_experiment_select_point(lbc_experiment* experiment, const char* index_or_label);
+
+/* Opens the experiment that count result files hold (shards or sessions of
+   one experiment) with its summary as if it had just run: the _summary_json,
+   _summary_csv, _result, _run_stats and _paired_ functions read it, and
+   lbc_experiment_report gives its warnings (files from different hosts or
+   CPU counts), one a line. Each (point, solver, run) counts once. Such an
+   experiment cannot run (LBC_EINVAL).
+   Ownership: *out is yours; release it with lbc_experiment_free.
+   Errors: LBC_EINVAL, LBC_EIO (unreadable or malformed file), LBC_ECONFIG
+   (files written by different configurations: the message names both). */
+LBC_API int lbc_experiment_open_results(lbc_experiment** out, const char* const* paths,
+                                        size_t count);
+
+/* Paired comparisons of the last run (or opened results): for each sweep point
+   and each pair of solver entries a, b (a first in the file), the mean of
+   return(a) - return(b) over the runs both finished, with n, std, standard
+   error and Student-t 95% half-width. As JSON, an array of {"point",
+   "solver_a", "solver_b", "runs", "mean_difference", "ci95", "std", "se"};
+   as CSV, a header line and one line each with those columns.
+   Nullable: buf when capacity is 0; needed.
+   Errors: LBC_EINVAL (NULL, or not run yet), LBC_EBUFSIZE. */
+LBC_API int lbc_experiment_paired_json(const lbc_experiment* experiment, char* buf,
+                                       size_t capacity, size_t* needed);
+LBC_API int lbc_experiment_paired_csv(const lbc_experiment* experiment, char* buf,
+                                      size_t capacity, size_t* needed);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -43,8 +43,9 @@ struct SolverSummary {
   std::int64_t runs = 0;    // runs that finished without error (the n of the statistics)
   std::int64_t failed = 0;  // runs that ended in an error
   double mean = 0.0;        // discounted return
-  double ci95 = 0.0;
+  double ci95 = 0.0;        // Student-t 95% half-width (docs/results.md, "Intervals")
   double std = 0.0;
+  double se = 0.0;  // standard error std/√runs
   double mean_undiscounted = 0.0;
   double mean_steps = 0.0;
   double mean_episodes_per_step = 0.0;
@@ -77,6 +78,16 @@ struct RunOptions {
   // finishes; empty = none. Appended to when resuming.
   std::string trace_path;
   std::size_t trace_particles = 100;  // belief sample rows per step
+  // This session's share of the work (docs/cluster.md): the (point, run)
+  // pairs of the selected points, numbered in plan order, whose number is
+  // shard_index - 1 modulo shard_count, and whose run is in [run_from,
+  // run_to) (run_to < 0: no upper end). Every solver of a pair runs in the
+  // same share, so each share keeps its common random numbers.
+  std::int64_t shard_index = 1;  // 1 ... shard_count
+  std::int64_t shard_count = 1;
+  std::int64_t run_from = 0;
+  std::int64_t run_to = -1;
+  std::vector<std::string> points;  // sweep points by index (from 0) or label; empty = all
 };
 
 // The JSON Lines records of one run's trace (a `step` record per step).
@@ -112,8 +123,33 @@ std::string summary_json(const ExperimentPlan& plan, std::span<const SolverSumma
 
 // The summary rows as CSV, one line each after a header line (the CLI's --format
 // csv): point,solver,solver_name,runs,failed,mean,ci95,std,mean_undiscounted,
-// mean_steps,mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s.
+// mean_steps,mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s,se.
 std::string summary_csv(std::span<const SolverSummary> rows);
+
+// The difference of two solver entries at one sweep point over the runs both
+// finished (common random numbers: run i of each is seeded alike): the mean
+// of return(a) - return(b) with its Student-t interval.
+struct PairedComparison {
+  std::size_t point = 0;
+  std::string point_label;
+  std::string solver_a;
+  std::string solver_b;
+  std::int64_t runs = 0;  // the common runs, the n of the statistics
+  double mean_difference = 0.0;
+  double ci95 = 0.0;
+  double std = 0.0;
+  double se = 0.0;
+};
+
+// Every pair (a before b in the file) of the selected entries at each point.
+std::vector<PairedComparison> paired_comparisons(const ExperimentPlan& plan,
+                                                 std::span<const RunRecord> runs,
+                                                 const std::vector<std::string>& solvers = {});
+
+// The comparisons as a JSON array and as CSV (a header line, then one line
+// each): point,solver_a,solver_b,runs,mean_difference,ci95,std,se.
+std::string paired_json(std::span<const PairedComparison> pairs);
+std::string paired_csv(std::span<const PairedComparison> pairs);
 
 // The JSON Lines record of one run ({"type":"run", ...}).
 std::string run_record_json(const RunRecord& record);
@@ -123,8 +159,21 @@ std::string run_record_json(const RunRecord& record);
 // when its newline is written: a last line without one was cut short by a
 // kill, however complete it looks, and is not read (--resume removes it and
 // runs it again). Any other malformed line throws Error(io).
+// What a meta record says about the session that wrote it.
+struct SessionMeta {
+  std::string fingerprint;
+  std::string host;
+  std::int64_t cpus = 0;
+  std::int64_t runs = 0;
+  std::string model;             // as the file named it
+  std::string effective_config;  // TOML
+  // The "params_given" object: {point label: {solver label: params}}, the
+  // parameters the file set ("" in files written before it was recorded).
+  std::string params_given;
+};
 struct ResultFileContents {
   std::vector<RunRecord> runs;
+  std::vector<SessionMeta> sessions;      // of every meta record, in order
   std::string fingerprint;                // of the first meta record ("" when there is none)
   std::vector<std::string> fingerprints;  // the distinct ones of all meta records, in order
   // The line of the first run record that follows no meta record with a
@@ -132,6 +181,20 @@ struct ResultFileContents {
   int first_unattributed_line = 0;
 };
 ResultFileContents read_result_file(const std::string& path);
+
+// The experiment that result files hold, summarised without running
+// (labecop-cli summarize): the plan of their meta records' configuration,
+// with runs the largest any of them planned, and their runs, each (point,
+// solver, run) once (a finished record preferred over a failed one). Throws
+// Error(config) when the files were written by different configurations and
+// Error(io) for unreadable files. Warns when they come from different hosts
+// or CPU counts, which matters under a wall-clock budget.
+struct MergedResults {
+  ExperimentPlan plan;
+  ExperimentResult result;  // runs, summaries and summary_json filled in
+  std::vector<std::string> warnings;
+};
+MergedResults merge_result_files(const Registry& registry, const std::vector<std::string>& paths);
 
 // A hash of the configuration without runs, threads and output: the part that
 // must match for --resume to add runs to an existing file.

@@ -2,7 +2,9 @@
 
 #include <ctime>
 
+#include "labecop/json_text.hpp"
 #include "labecop/version.hpp"
+#include "summary.hpp"
 
 namespace labecop {
 
@@ -58,6 +60,23 @@ Json meta_record(const ExperimentPlan& plan, const RunOptions& options, const Se
   j["resumed"] = facts.resumed;
   j["fingerprint"] = facts.fingerprint;
   j["effective_config"] = plan.effective_toml();
+  // The effective configuration spells out every parameter; the summary's
+  // "params" are those the file set, which merge_result_files reads here.
+  Json given = Json::object();
+  for (const ExperimentConfig& point : plan.points)
+    for (const SolverEntry& s : point.solvers)
+      given[point.point_label()][s.label] = Json::parse(params_json(s.given));
+  j["params_given"] = std::move(given);
+  // Only a share says which: files of whole experiments stay as they were.
+  if (facts.partial) {
+    Json share;
+    share["shard"] =
+        std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count);
+    share["run_from"] = options.run_from;
+    share["run_to"] = options.run_to < 0 ? Json(nullptr) : Json(options.run_to);
+    share["points"] = options.points;
+    j["share"] = std::move(share);
+  }
   return j;
 }
 

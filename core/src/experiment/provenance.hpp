@@ -16,6 +16,7 @@ struct SessionFacts {
   std::int64_t threads = 1;
   bool resumed = false;  // the file already held runs that this session keeps
   std::string fingerprint;
+  bool partial = false;  // the session ran a share: shard, run range or points
 };
 
 Json meta_record(const ExperimentPlan& plan, const RunOptions& options, const SessionFacts& facts);

@@ -134,6 +134,27 @@ RunRecord record_from_csv(std::map<std::string, std::string>& row) {
   return r;
 }
 
+SessionMeta session_of(const nlohmann::json& meta) {
+  auto str = [&meta](const char* k) {
+    const auto it = meta.find(k);
+    return it != meta.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  auto whole = [&meta](const char* k) -> std::int64_t {
+    const auto it = meta.find(k);
+    return it != meta.end() && it->is_number_integer() ? it->get<std::int64_t>() : 0;
+  };
+  SessionMeta s;
+  s.fingerprint = fingerprint_of(meta);
+  s.host = str("host");
+  s.cpus = whole("cpus");
+  s.runs = whole("runs");
+  s.model = str("model");
+  s.effective_config = str("effective_config");
+  if (const auto given = meta.find("params_given"); given != meta.end() && given->is_object())
+    s.params_given = given->dump();
+  return s;
+}
+
 // Which configuration wrote each run record: the one of the latest meta
 // record before it.
 class Attribution {
@@ -142,6 +163,7 @@ class Attribution {
 
   void meta(const nlohmann::json& record) {
     current_ = fingerprint_of(record);
+    out_.sessions.push_back(session_of(record));
     if (!seen_meta_) out_.fingerprint = current_;
     seen_meta_ = true;
     if (!current_.empty() && std::find(out_.fingerprints.begin(), out_.fingerprints.end(),

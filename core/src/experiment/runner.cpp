@@ -21,6 +21,7 @@
 #include "result_writer.hpp"
 #include "summary.hpp"
 #include "trace_writer.hpp"
+#include "work_share.hpp"
 
 namespace labecop {
 
@@ -103,7 +104,7 @@ void check_fingerprints(const ResultFileContents& previous, const std::string& o
 
 // The runs already in the output file, when resuming one written by the same
 // configuration.
-Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options,
+Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options, const WorkShare& share,
                      const std::string& fingerprint) {
   Resumed out;
   const std::string& output = plan.base.experiment.output;
@@ -120,7 +121,9 @@ Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options,
       if (plan.points[p].point_label() != r.point_label) continue;
       for (std::size_t j = 0; j < plan.points[p].solvers.size(); ++j) {
         const SolverEntry& s = plan.points[p].solvers[j];
-        if (s.label != r.solver_label || !selected(s, options.solvers) || r.failed()) continue;
+        if (s.label != r.solver_label || !selected(s, options.solvers) || r.failed() ||
+            !share.includes(p, r.run))
+          continue;
         r.point = p;
         r.solver = j;
         r.sweep_json = sweep_json_of(plan.points[p]);
@@ -138,13 +141,14 @@ Resumed read_resumed(const ExperimentPlan& plan, const RunOptions& options,
 // The work: runs outermost within a point so that an interrupted experiment
 // has every solver on the same first runs (common random numbers).
 std::vector<Task> plan_work(const ExperimentPlan& plan, const RunOptions& options,
-                            const std::set<RunKey>& done) {
+                            const WorkShare& share, const std::set<RunKey>& done) {
   std::vector<Task> tasks;
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
     const ExperimentConfig& c = plan.points[p];
     const std::string label = c.point_label();
     for (std::int64_t i = 0; i < c.experiment.runs; ++i)
       for (std::size_t j = 0; j < c.solvers.size(); ++j) {
+        if (!share.includes(p, i)) continue;
         if (!selected(c.solvers[j], options.solvers)) continue;
         if (done.count({label, c.solvers[j].label, i})) continue;
         tasks.push_back({p, j, i});
@@ -357,9 +361,11 @@ void run_workers(std::int64_t threads, const std::function<void()>& worker) {
 // The summary, with this session's failed runs counted in its "failed" column,
 // and the closing record of the result file.
 void summarise_session(const ExperimentPlan& plan, const RunOptions& options,
-                       ExperimentResult& result, ResultWriter* writer) {
+                       const WorkShare& share, ExperimentResult& result, ResultWriter* writer) {
   std::sort(result.runs.begin(), result.runs.end(), run_order);
   result.summaries = summarise(plan, result.runs, options.solvers);
+  std::erase_if(result.summaries,
+                [&share](const SolverSummary& row) { return !share.point_selected(row.point); });
   const Json summary = summary_object(plan, result.summaries);
   result.summary_json = json_text(summary);
   if (!writer) return;
@@ -380,13 +386,14 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
   result.model_name = plan.base.model_name;
   const ExperimentSettings& settings = plan.base.experiment;
   check_solver_selection(plan, options.solvers);
+  const WorkShare share(plan, options);
   const auto factories = build_models(registry, plan, options);
 
   const std::string fingerprint = config_fingerprint(plan);
-  Resumed resumed = read_resumed(plan, options, fingerprint);
+  Resumed resumed = read_resumed(plan, options, share, fingerprint);
   result.runs = std::move(resumed.kept);
   result.resumed_runs = static_cast<std::int64_t>(result.runs.size());
-  const std::vector<Task> tasks = plan_work(plan, options, resumed.done);
+  const std::vector<Task> tasks = plan_work(plan, options, share, resumed.done);
   const std::int64_t threads = thread_count(settings, tasks.size());
   result.threads = static_cast<int>(threads);
 
@@ -394,9 +401,10 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
   if (!settings.output.empty()) {
     if (options.resume) drop_torn_last_line(settings.output);
     writer = open_result_writer(settings.output, options.resume);
-    writer->meta(meta_record(
-        plan, options,
-        {hardware_threads(), threads, options.resume && result.resumed_runs > 0, fingerprint}));
+    writer->meta(
+        meta_record(plan, options,
+                    {hardware_threads(), threads, options.resume && result.resumed_runs > 0,
+                     fingerprint, share.partial()}));
   }
   std::unique_ptr<TraceWriter> trace;
   if (!options.trace_path.empty()) {
@@ -415,7 +423,7 @@ ExperimentResult run_experiment(const Registry& registry, const ExperimentPlan& 
   });
   session.rethrow_fatal();
   result.cancelled = session.finished() < static_cast<std::int64_t>(tasks.size());
-  summarise_session(plan, options, result, writer.get());
+  summarise_session(plan, options, share, result, writer.get());
   return result;
 }
 

@@ -13,30 +13,9 @@ namespace labecop {
 namespace {
 
 using experiment_detail::Json;
+using experiment_detail::params_json;
 using experiment_detail::selected;
 using experiment_detail::sweep_json_of;
-
-std::string params_json(const Params& p) {
-  Json j = Json::object();
-  for (const auto& [k, v] : p.values()) {
-    // An init-capture: clang before 16 cannot capture a structured binding.
-    std::visit(
-        [&j, &key = k](const auto& x) {
-          using T = std::decay_t<decltype(x)>;
-          if constexpr (std::is_same_v<T, std::vector<double>>) {
-            Json a = Json::array();
-            for (double d : x) a.emplace_back(json_number(d));
-            j[key] = std::move(a);
-          } else if constexpr (std::is_same_v<T, double>) {
-            j[key] = json_number(x);
-          } else {
-            j[key] = x;
-          }
-        },
-        v);
-  }
-  return json_text(j);
-}
 
 // The statistics of the runs of one entry at one point that count this session.
 void add_statistics(const ExperimentConfig& c, std::span<const RunRecord> runs,
@@ -66,6 +45,7 @@ void add_statistics(const ExperimentConfig& c, std::span<const RunRecord> runs,
   row.mean = st.mean;
   row.std = st.std;
   row.ci95 = st.ci95;
+  row.se = st.se;
   row.mean_undiscounted = mean_of(undiscounted);
   row.mean_steps = mean_of(steps);
   row.mean_episodes_per_step = mean_of(episodes);
@@ -86,6 +66,7 @@ Json summary_row(const ExperimentPlan& plan, const SolverSummary& r) {
   j["mean"] = json_number(r.mean);
   j["ci95"] = json_number(r.ci95);
   j["std"] = json_number(r.std);
+  j["se"] = json_number(r.se);
   j["mean_undiscounted"] = json_number(r.mean_undiscounted);
   j["mean_steps"] = json_number(r.mean_steps);
   j["mean_episodes_per_step"] = json_number(r.mean_episodes_per_step);
@@ -122,6 +103,28 @@ std::vector<SolverSummary> summarise(const ExperimentPlan& plan, std::span<const
 }
 
 namespace experiment_detail {
+
+std::string params_json(const Params& p) {
+  Json j = Json::object();
+  for (const auto& [k, v] : p.values()) {
+    // An init-capture: clang before 16 cannot capture a structured binding.
+    std::visit(
+        [&j, &key = k](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, std::vector<double>>) {
+            Json a = Json::array();
+            for (double d : x) a.emplace_back(json_number(d));
+            j[key] = std::move(a);
+          } else if constexpr (std::is_same_v<T, double>) {
+            j[key] = json_number(x);
+          } else {
+            j[key] = x;
+          }
+        },
+        v);
+  }
+  return json_text(j);
+}
 
 Json summary_object(const ExperimentPlan& plan, std::span<const SolverSummary> rows) {
   Json j;

@@ -11,4 +11,7 @@ namespace labecop::experiment_detail {
 
 Json summary_object(const ExperimentPlan& plan, std::span<const SolverSummary> rows);
 
+// The parameters an entry's file set, as the summary's "params" object.
+std::string params_json(const Params& p);
+
 }  // namespace labecop::experiment_detail

@@ -1,0 +1,233 @@
+#!/usr/bin/env python3
+"""Shards, merged result files and paired comparisons through labecop-cli:
+`cli_shards_test.py PATH/TO/labecop-cli SOURCE_DIR CASE` (one ctest entry per case)."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+CLI, SOURCE, CASE = sys.argv[1:4]
+TMP = tempfile.mkdtemp(prefix="labecop_shards_")
+
+# Two solver entries on two sweep points, an episode budget (no wall clock):
+# every number but the plan times is reproducible.
+SWEEP = """\
+[model]
+scenario = "light_dark_1d"
+
+[[solver]]
+name = "labecop"
+label = "a"
+c = 20.0
+
+[[solver]]
+name = "labecop"
+label = "b"
+c = 5.0
+
+[planning]
+time_s = 0
+episodes = 20
+particles = 200
+
+[experiment]
+runs = 7
+seed = 5
+threads = 2
+max_steps = 8
+
+[[sweep]]
+key = "solver.a.c"
+values = [10.0, 20.0]
+"""
+
+TIMING = ("mean_plan_time_s",)  # wall-clock measurements: differ between any two sessions
+
+
+def write(name, text):
+    path = os.path.join(TMP, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def run(*args, expect, env=None):
+    p = subprocess.run([CLI, *args], capture_output=True, text=True, timeout=120, env=env)
+    if p.returncode != expect:
+        sys.exit(f"labecop-cli {' '.join(args)}: exit {p.returncode}, expected {expect}\n"
+                 f"stdout:\n{p.stdout}\nstderr:\n{p.stderr}")
+    return p
+
+
+def require(cond, what, p=None):
+    if not cond:
+        extra = f"\nstdout:\n{p.stdout}\nstderr:\n{p.stderr}" if p else ""
+        sys.exit(f"FAILED: {what}{extra}")
+
+
+def records(path, kind="run"):
+    with open(path) as f:
+        return [r for r in map(json.loads, f) if r["type"] == kind]
+
+
+def without_timing(summary):
+    for row in summary["results"]:
+        for key in TIMING:
+            row.pop(key)
+    return summary
+
+
+def runs_by_key(rows):
+    out = {}
+    for r in rows:
+        r = {k: v for k, v in r.items() if k not in TIMING}
+        out[(r["point"], r["solver"], r["run"])] = r
+    return out
+
+
+def case_parallel_recipe():
+    # The recipe of docs/cluster.md, as a user runs it: 4 shards under GNU
+    # parallel, then summarize. Debian's `parallel` is in scripts/setup.sh, so
+    # a machine without it fails here instead of skipping.
+    require(shutil.which("parallel") is not None,
+            "GNU parallel is not installed (Debian package 'parallel', see scripts/setup.sh)")
+    toml = write("sweep.toml", SWEEP)
+    full = os.path.join(TMP, "full.jsonl")
+    whole = json.loads(run(toml, "--format", "json", "--out", full, "-q", expect=0).stdout)
+    outdir = os.path.join(TMP, "shards")
+    env = dict(os.environ, LABECOP_CLI=CLI, JOBS="2")
+    script = os.path.join(SOURCE, "scripts", "cluster", "parallel_shards.sh")
+    p = subprocess.run(["bash", script, toml, "4", outdir, "--threads", "1"], env=env,
+                       capture_output=True, text=True, timeout=300)
+    require(p.returncode == 0, f"parallel_shards.sh exit {p.returncode}", p)
+    with open(os.path.join(outdir, "summary.json")) as f:
+        merged = json.load(f)
+    require(without_timing(merged) == without_timing(json.loads(json.dumps(whole))),
+            "the merged summary equals the unsharded one (all but plan times)")
+    # Each shard holds its own runs; together they are the unsharded ones.
+    shard_keys = [set(runs_by_key(records(os.path.join(outdir, f"shard-{k}.jsonl"))))
+                  for k in range(1, 5)]
+    require(sum(map(len, shard_keys)) == 28 and len(set().union(*shard_keys)) == 28,
+            "4 disjoint shards of 28 runs")
+    merged_runs = {}
+    for k in range(1, 5):
+        merged_runs.update(runs_by_key(records(os.path.join(outdir, f"shard-{k}.jsonl"))))
+    require(merged_runs == runs_by_key(records(full)), "per-run records equal the unsharded ones")
+    # summarize of the unsharded file prints what run printed.
+    again = json.loads(run("summarize", full, "--format", "json", expect=0).stdout)
+    require(again == whole, "summarize(full file) == run's JSON, plan times included")
+    csv_run = run(toml, "--format", "csv", "--out", "", "-q", expect=0).stdout.splitlines()
+    csv_sum = run("summarize", full, "--format", "csv", expect=0).stdout.splitlines()
+    require(csv_sum[0] == csv_run[0] and len(csv_sum) == 5, "the same CSV header and 4 rows")
+    table = run("summarize", *[os.path.join(outdir, f"shard-{k}.jsonl") for k in range(1, 5)],
+                "--format", "table", expect=0).stdout
+    require("mean ± 95% CI" in table and "se" in table, "the table", None)
+
+
+def case_share_options():
+    toml = write("sweep.toml", SWEEP)
+    out = os.path.join(TMP, "part.jsonl")
+    p = run(toml, "--format", "json", "--out", out, "--run-range", "2:5", "--point", "1", "-q",
+            expect=0)
+    keys = sorted((r["point"], r["run"]) for r in records(out))
+    require(keys == [("solver.a.c=20.0", i) for i in (2, 2, 3, 3, 4, 4)],
+            f"runs 2-4 of point 1 only: {keys}", p)
+    require([r["point"] for r in json.loads(p.stdout)["results"]] == ["solver.a.c=20.0"] * 2,
+            "the summary has only the chosen point", p)
+    require(records(out, "meta")[0]["share"]["run_from"] == 2, "the meta record says the share")
+    by_label = run(toml, "--format", "json", "--out", "", "--run-range", "2:5", "--point",
+                   "solver.a.c=20.0", "-q", expect=0)
+    require(without_timing(json.loads(by_label.stdout)) == without_timing(json.loads(p.stdout)),
+            "a point by label or by index")
+    p = run(toml, "--shard", "0/4", expect=2)
+    require("--shard needs K/N with 1 <= K <= N" in p.stderr, "shard 0 refused", p)
+    p = run(toml, "--run-range", "5:5", expect=2)
+    require("--run-range needs A:B with A < B" in p.stderr, "empty range refused", p)
+    p = run(toml, "--point", "9", "--out", "", expect=1)
+    require("--point 9: the experiment has no such sweep point" in p.stderr, "bad point", p)
+
+
+def case_summarize_checks():
+    toml = write("sweep.toml", SWEEP)
+    one = os.path.join(TMP, "one.jsonl")
+    other = os.path.join(TMP, "other.jsonl")
+    run(toml, "--out", one, "--runs", "3", "--format", "json", expect=0)
+    run(toml, "--out", other, "--runs", "3", "--seed", "6", "--format", "json", expect=0)
+    p = run("summarize", one, other, expect=1)
+    require(f"'{other}' was written by a different configuration than '{one}'" in p.stderr,
+            "a file of another configuration is refused, naming both", p)
+    single = json.loads(run("summarize", one, "--format", "json", expect=0).stdout)
+    twice = run("summarize", one, one, "--format", "json", expect=0)
+    require(json.loads(twice.stdout) == single, "duplicate run records count once", twice)
+    require(twice.stderr == "", "no warning for files of one host", twice)
+    # A file from another machine: warned about, still merged.
+    moved = os.path.join(TMP, "moved.jsonl")
+    with open(one) as f, open(moved, "w") as g:
+        for line in f:
+            r = json.loads(line)
+            if r["type"] == "meta":
+                r["host"], r["cpus"] = "elsewhere", r["cpus"] + 1
+            g.write(json.dumps(r) + "\n")
+    p = run("summarize", one, moved, "--format", "json", expect=0)
+    require("different hosts" in p.stderr and "different CPU counts" in p.stderr, "warned", p)
+    p = run("summarize", os.path.join(TMP, "missing.jsonl"), expect=1)
+    require("missing.jsonl" in p.stderr, "a missing file is named", p)
+
+
+def case_paired_hand_made():
+    # A result file whose returns are set by hand: a = 1, 2, 3, 4 and
+    # b = 0.5, 2.5, 2, (failed): the paired differences over the common runs
+    # 0-2 are 0.5, -0.5, 1.
+    toml = write("two.toml", SWEEP.split("[[sweep]]")[0].replace("runs = 7", "runs = 4"))
+    path = os.path.join(TMP, "hand.jsonl")
+    run(toml, "--out", path, "--format", "json", expect=0)
+    returns = {"a": [1.0, 2.0, 3.0, 4.0], "b": [0.5, 2.5, 2.0, None]}
+    lines = []
+    with open(path) as f:
+        for line in f:
+            r = json.loads(line)
+            if r["type"] == "summary":
+                continue
+            if r["type"] == "run":
+                value = returns[r["solver"]][r["run"]]
+                if value is None:
+                    r["terminal_reason"], r["error"] = "error", "hand-made failure"
+                else:
+                    r["discounted_return"] = value
+            lines.append(json.dumps(r) + "\n")
+    with open(path, "w") as f:
+        f.writelines(lines)
+    p = run("summarize", path, "--paired", "--format", "json", expect=0)
+    j = json.loads(p.stdout)
+    t3, t2 = 3.182446305, 4.302652730  # t quantiles 0.975 with 3 and 2 degrees of freedom
+    a = j["results"][0]
+    std_a = math.sqrt(5.0 / 3.0)
+    require(a["runs"] == 4 and a["mean"] == 2.5 and abs(a["std"] - std_a) < 1e-12, "a's row", p)
+    require(abs(a["se"] - std_a / 2) < 1e-12 and abs(a["ci95"] - t3 * std_a / 2) < 1e-8,
+            "a's interval is Student's t", p)
+    require(j["results"][1]["runs"] == 3 and j["results"][1]["failed"] == 1, "b's row", p)
+    [pair] = j["paired"]
+    std_d = math.sqrt(((0.5 - 1 / 3) ** 2 + (-0.5 - 1 / 3) ** 2 + (1 - 1 / 3) ** 2) / 2)
+    require(pair["solver_a"] == "a" and pair["solver_b"] == "b" and pair["runs"] == 3, "pair", p)
+    require(abs(pair["mean_difference"] - 1 / 3) < 1e-12, "mean difference 1/3", p)
+    require(abs(pair["std"] - std_d) < 1e-12 and abs(pair["se"] - std_d / math.sqrt(3)) < 1e-12,
+            "std and se of the differences", p)
+    require(abs(pair["ci95"] - t2 * std_d / math.sqrt(3)) < 1e-8, "t interval with 2 dof", p)
+    csv = run("summarize", path, "--paired", "--format", "csv", expect=0).stdout.split("\n\n")
+    require(len(csv) == 2 and csv[1].startswith("point,solver_a,solver_b,runs,mean_difference,"
+                                                "ci95,std,se\n,a,b,3,"), "paired CSV block")
+    table = run("summarize", path, "--paired", "--format", "table", expect=0).stdout
+    require("a - b" in table and "0.333 ± " in table, "paired table")
+    # run --paired: the same member on a real run.
+    p = run(toml, "--paired", "--format", "json", "--out", "", expect=0)
+    require(len(json.loads(p.stdout)["paired"]) == 1, "run --paired", p)
+
+
+CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
+if CASE not in CASES:
+    sys.exit(f"unknown case {CASE}; cases: {', '.join(CASES)}")
+CASES[CASE]()
+shutil.rmtree(TMP, ignore_errors=True)
