@@ -295,7 +295,7 @@ static void test_planner(void) {
 static void check_summary_csv(const lbc_experiment* e) {
   static const char header[] =
       "point,solver,solver_name,runs,failed,mean,ci95,std,mean_undiscounted,mean_steps,"
-      "mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s\n";
+      "mean_episodes_per_step,median_episodes_per_step,mean_plan_time_s,se\n";
   size_t needed = 0;
   CHECK_ERROR(lbc_experiment_summary_csv(e, NULL, 0, &needed), LBC_EBUFSIZE);
   CHECK(needed > sizeof header);
@@ -396,6 +396,37 @@ static void test_experiment(void) {
   CHECK(strncmp(summary, "{\"model\":\"light_dark_1d\",\"runs\":2,\"seed\":1,\"results\":[", 53) ==
         0);
   check_summary_csv(e);
+  /* One solver entry: no pair to compare. */
+  CHECK_OK(lbc_experiment_paired_json(e, summary, sizeof summary, NULL));
+  CHECK(strcmp(summary, "[]") == 0);
+  CHECK_OK(lbc_experiment_paired_csv(e, summary, sizeof summary, NULL));
+  CHECK(strcmp(summary, "point,solver_a,solver_b,runs,mean_difference,ci95,std,se\n") == 0);
+
+  /* Shares: out-of-range shards and run ranges are refused where they are set. */
+  CHECK_ERROR(lbc_experiment_set_shard(e, 0, 4), LBC_EINVAL);
+  CHECK_ERROR(lbc_experiment_set_shard(e, 5, 4), LBC_EINVAL);
+  CHECK_ERROR(lbc_experiment_set_run_range(e, 3, 3), LBC_EINVAL);
+  CHECK_ERROR(lbc_experiment_select_point(e, NULL), LBC_EINVAL);
+  CHECK_OK(lbc_experiment_set_shard(e, 2, 2));
+  CHECK_OK(lbc_experiment_run(e, NULL, NULL));
+  CHECK_OK(lbc_experiment_run_stats(e, &rs));
+  CHECK(rs.new_runs == 1); /* run 1 of runs 0 and 1 */
+  CHECK_OK(lbc_experiment_set_shard(e, 1, 1));
+  CHECK_OK(lbc_experiment_select_point(e, "7"));
+  CHECK_ERROR(lbc_experiment_run(e, NULL, NULL), LBC_ENOTFOUND);
+  lbc_experiment_free(e);
+  CHECK_OK(lbc_experiment_open_text(&e, good, "good.toml"));
+  CHECK_OK(lbc_experiment_set_threads(e, 2));
+  CHECK_OK(lbc_experiment_set_runs(e, 2));
+  CHECK_OK(lbc_experiment_set(e, "solver.labecop.c=25"));
+
+  /* Opening result files. */
+  lbc_experiment* merged = NULL;
+  CHECK_ERROR(lbc_experiment_open_results(&merged, NULL, 0), LBC_EINVAL);
+  const char* missing[] = {"/nonexistent/runs.jsonl"};
+  CHECK_ERROR(lbc_experiment_open_results(&merged, missing, 1), LBC_EIO);
+  CHECK(merged == NULL);
+  CHECK(strstr(lbc_last_error()->message, "/nonexistent/runs.jsonl") != NULL);
 
   /* A progress callback that returns nonzero cancels. */
   CHECK_OK(lbc_experiment_set_threads(e, 1));
