@@ -7,6 +7,8 @@ packages=(build-essential cmake ninja-build pkg-config git
           googletest libgtest-dev libbenchmark-dev python3
           # the figure tool (python3 -m labecop.plot) and its tests
           python3-matplotlib python3-numpy
+          # the sharded-experiment recipe of docs/cluster.md and its test
+          parallel
           # the sanitizer stage (scripts/sanitize.sh): clang with libFuzzer and the sanitizer
           # run-times (libclang-rt-14-dev), llvm-symbolizer for readable stacks (llvm-14)
           clang libclang-rt-14-dev llvm-14)
