@@ -4,7 +4,10 @@
 // inside a solver.
 #include "callback_model.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <string>
@@ -18,6 +21,13 @@ using labecop::Error;
 using labecop::ErrorCode;
 
 namespace {
+
+// A NaN with a payload no arithmetic produces, to see whether a host wrote a row.
+const double kGuard = std::bit_cast<double>(std::uint64_t{0x7ff4c0ffee0ddba1});
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 // The message a failing callback left with lbc_callback_set_error.
 thread_local std::string callback_message;
@@ -41,7 +51,18 @@ struct HostTable {
   mutable std::mutex mutex;
 };
 
-class CallbackModel final : public labecop::Model {
+// It inherits every capability a host can supply; offers() says which the
+// host's table really has (a callback set, or a fact given).
+class CallbackModel final : public labecop::Model,
+                            public labecop::GaussianObservation,
+                            public labecop::LeafHeuristic,
+                            public labecop::RolloutPolicy,
+                            public labecop::ObservationBounds,
+                            public labecop::ConsistentStateSampler,
+                            public labecop::DeterministicTransitions,
+                            public labecop::RewardBounds,
+                            public labecop::DespotUpperBound,
+                            public labecop::ParticleLowerBound {
  public:
   explicit CallbackModel(std::shared_ptr<const HostTable> table)
       : table_(std::move(table)), cb_(table_->cb) {
@@ -128,7 +149,6 @@ class CallbackModel final : public labecop::Model {
 
   bool predict_gaussian_observation(std::span<const double> s_next, int action,
                                     std::span<double> mean, std::span<double> std) const override {
-    if (!cb_.predict_gaussian_observation) return false;
     int is_gaussian = 0;
     call("predict_gaussian_observation", [&] {
       return cb_.predict_gaussian_observation(payload_, s_next.data(), action, mean.data(),
@@ -153,16 +173,13 @@ class CallbackModel final : public labecop::Model {
     return table_->informative[static_cast<std::size_t>(action)];
   }
 
-  bool has_heuristic() const override { return cb_.heuristic != nullptr; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override {
-    if (!cb_.heuristic) return Model::heuristic(s, a_prev, depth);
     return checked_value("heuristic", [&](double* v) {
       return cb_.heuristic(payload_, s.data(), a_prev, depth, v);
     });
   }
 
   int rollout_action(std::span<const double> s, labecop::Rng& rng) const override {
-    if (!cb_.rollout_action) return -1;
     lbc_rng view{&rng, nullptr};
     int action = -1;
     call("rollout_action", [&] { return cb_.rollout_action(payload_, s.data(), &view, &action); });
@@ -173,53 +190,68 @@ class CallbackModel final : public labecop::Model {
   }
 
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override {
-    if (table_->obs_lo.empty()) return Model::observation_bounds(lo, hi);
     std::copy(table_->obs_lo.begin(), table_->obs_lo.end(), lo.begin());
     std::copy(table_->obs_hi.begin(), table_->obs_hi.end(), hi.begin());
   }
 
   std::size_t sample_consistent_states(int action, std::span<const double> o, std::size_t n,
                                        labecop::Rng& rng, std::span<double> out) const override {
-    if (!cb_.sample_consistent_states) return 0;
     lbc_rng view{&rng, nullptr};
     std::size_t written = 0;
+    // The host writes through a raw pointer: one guard row past the n asked
+    // for catches a host that writes more rows than it claims (depletion is
+    // rare, so the copy costs nothing that matters).
+    const auto dim = static_cast<std::size_t>(cb_.state_dim);
+    std::vector<double> rows((n + 1) * dim, kGuard);
     call("sample_consistent_states", [&] {
-      return cb_.sample_consistent_states(payload_, action, o.data(), n, &view, out.data(),
+      return cb_.sample_consistent_states(payload_, action, o.data(), n, &view, rows.data(),
                                           &written);
     });
-    if (written > n)
-      fail("sample_consistent_states", "wrote " + std::to_string(written) +
-                                           " states, more than the " + std::to_string(n) +
-                                           " asked for");
-    check_finite("sample_consistent_states", "states",
-                 out.first(written * static_cast<std::size_t>(cb_.state_dim)));
+    const bool guard_intact = std::all_of(rows.end() - static_cast<std::ptrdiff_t>(dim), rows.end(),
+                                          [](double x) { return same_bits(x, kGuard); });
+    if (written > n || !guard_intact)
+      fail("sample_consistent_states",
+           (written > n ? "wrote " + std::to_string(written) + " states"
+                        : std::string("wrote past its buffer")) +
+               ", more than the " + std::to_string(n) + " asked for");
+    check_finite("sample_consistent_states", "states", std::span<const double>(rows).first(written * dim));
+    std::copy_n(rows.begin(), static_cast<std::ptrdiff_t>(written * dim), out.begin());
     return written;
   }
 
-  bool has_stochastic_transitions() const override { return cb_.deterministic_transitions == 0; }
-
-  bool reward_bounds(double& r_min, double& r_max) const override {
-    if (!cb_.has_reward_bounds) return false;
+  void reward_bounds(double& r_min, double& r_max) const override {
     r_min = cb_.reward_min;
     r_max = cb_.reward_max;
-    return true;
   }
 
-  bool has_despot_upper_bound() const override { return cb_.despot_upper_bound != nullptr; }
   double despot_upper_bound(std::span<const double> s) const override {
-    if (!cb_.despot_upper_bound) return Model::despot_upper_bound(s);
     return checked_value("despot_upper_bound",
                          [&](double* v) { return cb_.despot_upper_bound(payload_, s.data(), v); });
   }
 
-  bool has_particle_lower_bound() const override { return cb_.particle_lower_bound != nullptr; }
   double particle_lower_bound(std::span<const double> s) const override {
-    if (!cb_.particle_lower_bound) return Model::particle_lower_bound(s);
     return checked_value("particle_lower_bound", [&](double* v) {
       return cb_.particle_lower_bound(payload_, s.data(), v);
     });
   }
   int particle_lower_bound_action() const override { return cb_.particle_lower_bound_action; }
+
+ protected:
+  bool offers(labecop::Capability c) const override {
+    using labecop::Capability;
+    switch (c) {
+      case Capability::gaussian_observation: return cb_.predict_gaussian_observation != nullptr;
+      case Capability::leaf_heuristic: return cb_.heuristic != nullptr;
+      case Capability::rollout_policy: return cb_.rollout_action != nullptr;
+      case Capability::observation_bounds: return !table_->obs_lo.empty();
+      case Capability::consistent_states: return cb_.sample_consistent_states != nullptr;
+      case Capability::deterministic_transitions: return cb_.deterministic_transitions != 0;
+      case Capability::reward_bounds: return cb_.has_reward_bounds != 0;
+      case Capability::despot_upper_bound: return cb_.despot_upper_bound != nullptr;
+      case Capability::particle_lower_bound: return cb_.particle_lower_bound != nullptr;
+      default: return false;
+    }
+  }
 
  private:
   // Runs one callback (serialised when the payload is shared) and turns a

@@ -98,7 +98,7 @@ LBC_API int lbc_model_get_info(const lbc_model* model, lbc_model_info* info) {
     info->num_actions = m.num_actions();
     info->discount = m.discount();
     info->max_steps = m.max_steps();
-    info->has_heuristic = m.has_heuristic() ? 1 : 0;
+    info->has_heuristic = m.find<labecop::LeafHeuristic>() ? 1 : 0;
     return LBC_OK;
   });
 }

@@ -90,7 +90,11 @@ void systematic_resample(std::span<const double> log_weights, std::size_t n, Rng
 }
 
 SirFilter::SirFilter(const Model& model, Options options)
-    : model_(model), options_(options), proposed_(model.state_dim()) {
+    : model_(model),
+      consistent_states_(model.find<ConsistentStateSampler>()),
+      stochastic_transitions_(model.find<DeterministicTransitions>() == nullptr),
+      options_(options),
+      proposed_(model.state_dim()) {
   if (options_.num_particles == 0)
     throw Error(ErrorCode::invalid, "the particle filter needs at least one particle");
   next_state_.resize(static_cast<std::size_t>(model.state_dim()));
@@ -134,14 +138,16 @@ SirReport SirFilter::update(ParticleBelief& belief, int action, std::span<const 
   propose_round(n);
   if (proposed_.empty()) {
     report.depleted = true;
-    if (model_.has_stochastic_transitions()) {
+    if (stochastic_transitions_) {
       while (proposed_.empty() && report.proposals < max_proposals)
         propose_round(std::min(n, max_proposals - report.proposals));
     }
   }
   if (proposed_.empty()) {
     std::vector<double> consistent(n * static_cast<std::size_t>(model_.state_dim()));
-    const std::size_t got = model_.sample_consistent_states(action, o, n, rng, consistent);
+    const std::size_t got =
+        consistent_states_ ? consistent_states_->sample_consistent_states(action, o, n, rng, consistent)
+                           : 0;
     if (got > 0) {
       report.recovered_by_hook = true;
       for (std::size_t i = 0; i < got; ++i)

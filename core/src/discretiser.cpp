@@ -55,8 +55,9 @@ ObservationDiscretiser::ObservationDiscretiser(const DiscretiserConfig& config, 
       throw Error(ErrorCode::config, "discretisation.threshold must be >= 0");
     threshold_sq_ = config.threshold * config.threshold;
   }
-  std::vector<double> lo(dim), hi(dim);
-  model.observation_bounds(lo, hi);
+  std::vector<double> lo(dim, -std::numeric_limits<double>::infinity()),
+      hi(dim, std::numeric_limits<double>::infinity());
+  if (const auto* bounds = model.find<ObservationBounds>()) bounds->observation_bounds(lo, hi);
   offset_.assign(dim, 0.0);
   scale_.assign(dim, 1.0);
   for (std::size_t k = 0; k < dim; ++k)

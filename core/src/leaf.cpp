@@ -5,7 +5,10 @@
 namespace labecop {
 
 LeafEstimator::LeafEstimator(const Model& model, int max_depth)
-    : model_(model), max_depth_(max_depth) {
+    : model_(model),
+      heuristic_(model.find<LeafHeuristic>()),
+      rollout_(model.find<RolloutPolicy>()),
+      max_depth_(max_depth) {
   s_.resize(static_cast<std::size_t>(model.state_dim()));
   s_next_.resize(s_.size());
   o_.resize(static_cast<std::size_t>(model.obs_dim()));
@@ -13,12 +16,12 @@ LeafEstimator::LeafEstimator(const Model& model, int max_depth)
 
 double LeafEstimator::operator()(std::span<const double> s, int a_prev, int depth, Rng& rng) {
   if (model_.is_terminal(s)) return 0.0;
-  if (model_.has_heuristic()) return model_.heuristic(s, a_prev, depth);
+  if (heuristic_) return heuristic_->heuristic(s, a_prev, depth);
   const int steps = std::max(0, max_depth_ - depth + 1);
   std::copy(s.begin(), s.end(), s_.begin());
   double value = 0.0, discount = 1.0;
   for (int t = 0; t < steps; ++t) {
-    int a = model_.rollout_action(s_, rng);
+    int a = rollout_ ? rollout_->rollout_action(s_, rng) : -1;
     if (a < 0) a = static_cast<int>(rng.below(static_cast<std::uint64_t>(model_.num_actions())));
     const StepResult r = model_.step(s_, a, rng, s_next_, o_);
     value += discount * r.reward;

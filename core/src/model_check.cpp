@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "labecop/error.hpp"
+#include "solvers/despot_bounds.hpp"
 
 namespace labecop {
 
@@ -42,7 +44,8 @@ void check_gaussian_prediction(const Model& model, std::span<const double> s_nex
                                std::vector<std::string>& lines) {
   const auto obs_dim = static_cast<std::size_t>(model.obs_dim());
   std::vector<double> mean(obs_dim), std(obs_dim);
-  if (!model.predict_gaussian_observation(s_next, a, mean, std)) return;
+  const auto* prediction = model.find<GaussianObservation>();
+  if (!prediction || !prediction->predict_gaussian_observation(s_next, a, mean, std)) return;
   double gaussian = 0.0;
   for (std::size_t k = 0; k < obs_dim; ++k) {
     const double z = (o[k] - mean[k]) / std[k];
@@ -119,20 +122,22 @@ void check_batch_density(const Model& model, const StepSweep& sweep,
 // The optional functions: heuristic, bounds and policies, each only when the model has it.
 void report_optional_functions(const Model& model, std::span<const double> s,
                                const StepSweep& sweep, std::vector<std::string>& lines) {
-  if (model.has_heuristic()) {
+  if (const auto* heuristic = model.find<LeafHeuristic>()) {
     lines.push_back("heuristic(s, " + model.action_name(0) + ", 1) -> " +
-                    format_number(model.heuristic(s, 0, 1)));
+                    format_number(heuristic->heuristic(s, 0, 1)));
   }
-  double r_min = 0.0, r_max = 0.0;
-  if (model.reward_bounds(r_min, r_max))
+  if (const auto* rewards = model.find<RewardBounds>()) {
+    double r_min = 0.0, r_max = 0.0;
+    rewards->reward_bounds(r_min, r_max);
     lines.push_back("reward_bounds -> [" + format_number(r_min) + ", " + format_number(r_max) +
                     "]");
-  if (model.has_despot_upper_bound())
-    lines.push_back("despot_upper_bound(s) -> " + format_number(model.despot_upper_bound(s)));
-  if (model.has_particle_lower_bound())
-    lines.push_back("particle_lower_bound(s) -> " + format_number(model.particle_lower_bound(s)) +
+  }
+  if (const auto* upper = model.find<DespotUpperBound>())
+    lines.push_back("despot_upper_bound(s) -> " + format_number(upper->despot_upper_bound(s)));
+  if (const auto* lower = model.find<ParticleLowerBound>())
+    lines.push_back("particle_lower_bound(s) -> " + format_number(lower->particle_lower_bound(s)) +
                     " (its blind policy starts with " +
-                    model.action_name(model.particle_lower_bound_action()) + ")");
+                    model.action_name(lower->particle_lower_bound_action()) + ")");
   auto action_text = [&](int a) {
     if (a < -1 || a >= model.num_actions())
       throw Error(ErrorCode::model, "model '" + model.name() + "' returned the action index " +
@@ -141,8 +146,9 @@ void report_optional_functions(const Model& model, std::span<const double> s,
   };
   const std::size_t n = sweep.successors.size() / static_cast<std::size_t>(model.state_dim());
   const std::vector<double> weights(n, 1.0 / static_cast<double>(n));
-  const int policy = model.default_policy_action(sweep.successors, weights);
-  const int state_policy = model.state_policy_action(s);
+  const int policy = default_policy_action(model, sweep.successors, weights);
+  const auto* state_policies = model.find<StatePolicy>();
+  const int state_policy = state_policies ? state_policies->state_policy_action(s) : -1;
   if (policy >= 0 || state_policy >= 0)
     lines.push_back("default_policy_action(successors) -> " + action_text(policy) +
                     ", state_policy_action(s) -> " + action_text(state_policy));
@@ -167,12 +173,16 @@ std::vector<std::string> smoke_check(const Model& model, std::uint64_t seed) {
   check_batch_density(model, sweep, lines);
   report_optional_functions(model, s, sweep, lines);
 
-  std::vector<double> lo(obs_dim), hi(obs_dim);
-  model.observation_bounds(lo, hi);
+  std::vector<double> lo(obs_dim, -std::numeric_limits<double>::infinity()),
+      hi(obs_dim, std::numeric_limits<double>::infinity());
+  if (const auto* bounds = model.find<ObservationBounds>()) bounds->observation_bounds(lo, hi);
   lines.push_back("observation_bounds -> " + format_vector(lo) + " .. " + format_vector(hi));
   std::vector<double> consistent(4 * state_dim);
+  const auto* sampler = model.find<ConsistentStateSampler>();
   const std::size_t got =
-      model.sample_consistent_states(sweep.batch_action, sweep.batch_obs, 4, rng, consistent);
+      sampler ? sampler->sample_consistent_states(sweep.batch_action, sweep.batch_obs, 4, rng,
+                                                  consistent)
+              : 0;
   if (got > 0)
     lines.push_back("sample_consistent_states(n = 4) -> " + std::to_string(got) + " states");
   return lines;

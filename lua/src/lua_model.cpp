@@ -54,19 +54,29 @@ int LuaModel::obs_dim() const { return impl_->table.obs_dim; }
 int LuaModel::num_actions() const { return static_cast<int>(impl_->table.actions.size()); }
 double LuaModel::discount() const { return impl_->table.discount; }
 int LuaModel::max_steps() const { return impl_->table.max_steps; }
-bool LuaModel::has_heuristic() const { return impl_->table.heuristic.defined(); }
 bool LuaModel::has_batch_density() const { return impl_->table.obs_log_density_batch.defined(); }
 bool LuaModel::has_is_terminal() const { return impl_->table.is_terminal.defined(); }
 bool LuaModel::has_consistent_states() const {
   return impl_->table.sample_consistent_states.defined();
 }
-bool LuaModel::has_stochastic_transitions() const { return impl_->table.stochastic_transitions; }
 bool LuaModel::has_gaussian_prediction() const {
   return impl_->table.predict_gaussian_observation.defined();
 }
-bool LuaModel::has_despot_upper_bound() const { return impl_->table.despot_upper_bound.defined(); }
-bool LuaModel::has_particle_lower_bound() const {
-  return impl_->table.particle_lower_bound.defined();
+
+bool LuaModel::offers(Capability c) const {
+  const ModelTable& t = impl_->table;
+  switch (c) {
+    case Capability::gaussian_observation: return t.predict_gaussian_observation.defined();
+    case Capability::leaf_heuristic: return t.heuristic.defined();
+    case Capability::consistent_states: return t.sample_consistent_states.defined();
+    case Capability::deterministic_transitions: return !t.stochastic_transitions;
+    case Capability::reward_bounds: return t.has_reward_bounds;
+    case Capability::despot_upper_bound: return t.despot_upper_bound.defined();
+    case Capability::particle_lower_bound: return t.particle_lower_bound.defined();
+    case Capability::default_policy: return t.default_policy_action.defined();
+    case Capability::state_policy: return t.state_policy_action.defined();
+    default: return true;
+  }
 }
 int LuaModel::particle_lower_bound_action() const { return impl_->table.lower_bound_action; }
 
@@ -83,12 +93,9 @@ std::vector<std::string> LuaModel::deprecation_notes() const {
 std::size_t LuaModel::memory_in_use() const { return impl_->engine.memory_in_use(); }
 std::uint64_t LuaModel::allocations() const { return impl_->engine.allocations(); }
 
-bool LuaModel::reward_bounds(double& r_min, double& r_max) const {
-  const ModelTable& t = impl_->table;
-  if (!t.has_reward_bounds) return false;
-  r_min = t.reward_min;
-  r_max = t.reward_max;
-  return true;
+void LuaModel::reward_bounds(double& r_min, double& r_max) const {
+  r_min = impl_->table.reward_min;
+  r_max = impl_->table.reward_max;
 }
 
 std::string LuaModel::action_name(int action) const {
@@ -139,7 +146,6 @@ bool LuaModel::predict_gaussian_observation(std::span<const double> s_next, int 
 }
 
 double LuaModel::heuristic(std::span<const double> s, int a_prev, int depth) const {
-  if (!impl_->table.heuristic.defined()) return Model::heuristic(s, a_prev, depth);
   return impl_->calls.heuristic(s, a_prev, depth);
 }
 
@@ -150,15 +156,11 @@ std::size_t LuaModel::sample_consistent_states(int action, std::span<const doubl
 }
 
 double LuaModel::despot_upper_bound(std::span<const double> s) const {
-  const ModelTable& t = impl_->table;
-  if (!t.despot_upper_bound.defined()) return Model::despot_upper_bound(s);
-  return impl_->calls.state_value(t.despot_upper_bound, s);
+  return impl_->calls.state_value(impl_->table.despot_upper_bound, s);
 }
 
 double LuaModel::particle_lower_bound(std::span<const double> s) const {
-  const ModelTable& t = impl_->table;
-  if (!t.particle_lower_bound.defined()) return Model::particle_lower_bound(s);
-  return impl_->calls.state_value(t.particle_lower_bound, s);
+  return impl_->calls.state_value(impl_->table.particle_lower_bound, s);
 }
 
 int LuaModel::state_policy_action(std::span<const double> s) const {
@@ -168,8 +170,6 @@ int LuaModel::state_policy_action(std::span<const double> s) const {
 
 int LuaModel::default_policy_action(std::span<const double> states,
                                     std::span<const double> weights) const {
-  if (!impl_->table.default_policy_action.defined())
-    return Model::default_policy_action(states, weights);
   return impl_->calls.default_policy_action(states, weights);
 }
 

@@ -22,13 +22,13 @@ std::vector<std::string> smoke_check(const ModelSpec& spec) {
   const auto model = factory->create_lua();
   std::vector<std::string> lines = smoke_check(*model, 1);
   std::string optional;
-  if (model->has_heuristic()) optional += " heuristic";
+  if (model->has(Capability::leaf_heuristic)) optional += " heuristic";
   if (model->has_is_terminal()) optional += " is_terminal";
   if (model->has_batch_density()) optional += " obs_log_density_batch";
   if (model->has_consistent_states()) optional += " sample_consistent_states";
   if (model->has_gaussian_prediction()) optional += " predict_gaussian_observation";
-  if (model->has_despot_upper_bound()) optional += " despot_upper_bound";
-  if (model->has_particle_lower_bound()) optional += " particle_lower_bound";
+  if (model->has(Capability::despot_upper_bound)) optional += " despot_upper_bound";
+  if (model->has(Capability::particle_lower_bound)) optional += " particle_lower_bound";
   lines.push_back("optional functions:" + (optional.empty() ? std::string(" none") : optional));
   for (const std::string& note : model->deprecation_notes()) lines.push_back("deprecated: " + note);
   lines.push_back("memory in use: " + std::to_string(model->memory_in_use() / 1024) + " KiB");

@@ -61,7 +61,11 @@ struct Factory4DofProfile {
 
 enum class StepOutcome { none, collision, invalid, goal };
 
-class Factory4Dof final : public Model {
+class Factory4Dof final : public Model,
+public GaussianObservation,
+public LeafHeuristic,
+public ObservationBounds,
+public DeterministicTransitions {
  public:
   explicit Factory4Dof(const Factory4DofConfig& config = {});
   ~Factory4Dof() override;
@@ -86,10 +90,8 @@ class Factory4Dof final : public Model {
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override;
   bool is_observation_informative(int /*action*/) const override { return true; }
-  bool has_heuristic() const override { return config_.leaf != Factory4DofLeaf::rollout; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
-  bool has_stochastic_transitions() const override { return config_.control_noise > 0.0; }
 
   const Factory4DofConfig& config() const { return config_; }
 
@@ -121,6 +123,13 @@ class Factory4Dof final : public Model {
 
   void set_profile(Factory4DofProfile* profile) const { profile_ = profile; }
   factory4dof::ArmWorld& world() const { return *world_; }
+
+ protected:
+  bool offers(Capability c) const override {
+    if (c == Capability::leaf_heuristic) return config_.leaf != Factory4DofLeaf::rollout;
+    if (c == Capability::deterministic_transitions) return !(config_.control_noise > 0.0);
+    return true;
+  }
 
  private:
   Factory4DofConfig config_;

@@ -116,10 +116,9 @@ double LightDark1D::heuristic(std::span<const double> s, int, int) const {
   return fully_observed_value(s[0]);
 }
 
-bool LightDark1D::reward_bounds(double& r_min, double& r_max) const {
+void LightDark1D::reward_bounds(double& r_min, double& r_max) const {
   r_min = -100.0;
   r_max = 100.0;
-  return true;
 }
 
 double LightDark1D::despot_upper_bound(std::span<const double> s) const {

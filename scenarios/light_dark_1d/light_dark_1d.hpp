@@ -20,7 +20,16 @@ struct LightDark1DConfig {
   bool qmdp_default_policy = false;  // DESPOT lower bound: QMDP rollouts before the bound
 };
 
-class LightDark1D final : public Model {
+class LightDark1D final : public Model,
+public GaussianObservation,
+public LeafHeuristic,
+public ObservationBounds,
+public ConsistentStateSampler,
+public DeterministicTransitions,
+public RewardBounds,
+public DespotUpperBound,
+public ParticleLowerBound,
+public DefaultPolicy {
  public:
   static constexpr int kActions[5] = {-10, -1, 0, 1, 10};
   static constexpr int kDeclare = 2;  // the index of action 0
@@ -46,19 +55,15 @@ class LightDark1D final : public Model {
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[0] == terminal_; }
   bool is_observation_informative(int action) const override { return action != kDeclare; }
-  bool has_heuristic() const override { return !config_.rollout_leaf; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   std::size_t sample_consistent_states(int action, std::span<const double> o, std::size_t n,
                                        Rng& rng, std::span<double> out) const override;
-  bool has_stochastic_transitions() const override { return false; }
 
-  bool reward_bounds(double& r_min, double& r_max) const override;
+  void reward_bounds(double& r_min, double& r_max) const override;
   // V*(s), or the constant 100 (docs/scenarios.md §LightDark.2): no policy does better.
-  bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double> s) const override;
   // The blind policy "declare now": +100 at 0, -100 elsewhere.
-  bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double> s) const override;
   int particle_lower_bound_action() const override { return kDeclare; }
   // QMDP over the set, argmax_a Σ w_i Q*(s_i, a) (Sunberg's DESPOT lower
@@ -71,6 +76,11 @@ class LightDark1D final : public Model {
   // V*(s) of the fully observable problem: fewest moves n to 0, then declare.
   double fully_observed_value(double s) const;
   double terminal_state() const { return terminal_; }
+
+ protected:
+  bool offers(Capability c) const override {
+    return c != Capability::leaf_heuristic || !config_.rollout_leaf;
+  }
 
  private:
   LightDark1DConfig config_;

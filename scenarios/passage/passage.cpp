@@ -193,12 +193,11 @@ int Passage::cell_of_state(std::span<const double> s) const {
 
 // ---- leaf values and DESPOT bounds -----------------------------------------
 
-bool Passage::reward_bounds(double& r_min, double& r_max) const {
+void Passage::reward_bounds(double& r_min, double& r_max) const {
   const double rewards[] = {config_.collision_reward, config_.goal_reward, config_.step_reward,
                             config_.scan_reward};
   r_min = *std::min_element(std::begin(rewards), std::end(rewards));
   r_max = *std::max_element(std::begin(rewards), std::end(rewards));
-  return true;
 }
 
 double Passage::despot_upper_bound(std::span<const double> s) const {

@@ -19,7 +19,17 @@
 
 namespace labecop {
 
-class Passage final : public Model {
+class Passage final : public Model,
+public GaussianObservation,
+public LeafHeuristic,
+public BeliefLeafFactory,
+public ObservationBounds,
+public DeterministicTransitions,
+public RewardBounds,
+public DespotUpperBound,
+public ParticleLowerBound,
+public DefaultPolicy,
+public StatePolicy {
  public:
   static constexpr int kForward = 0, kLeft = 1, kRight = 2, kScan = 3, kBackward = 4;
   static constexpr double kAlive = 0.0, kCollided = 1.0, kGoal = 2.0;
@@ -46,11 +56,9 @@ class Passage final : public Model {
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[status_index()] != kAlive; }
   bool is_observation_informative(int action) const override { return action == kScan; }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   std::unique_ptr<BeliefLeaf> make_belief_leaf() const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
-  bool has_stochastic_transitions() const override { return false; }
 
   // DESPOT's bounds (docs/solvers.md §DESPOT.3, §DESPOT.4). Upper: V_FO, the value with the
   // obstacles known; where no path reaches the goal, V_FO's -1000 is not a
@@ -59,10 +67,8 @@ class Passage final : public Model {
   // `lane` leaf's policy); it reads the position only, which every particle
   // of a node shares, so its value on each particle's own obstacles is a
   // valid particle bound and its action a valid default policy.
-  bool reward_bounds(double& r_min, double& r_max) const override;
-  bool has_despot_upper_bound() const override { return true; }
+  void reward_bounds(double& r_min, double& r_max) const override;
   double despot_upper_bound(std::span<const double> s) const override;
-  bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double> s) const override;
   // The policy's first action depends on the cell; DESPOT asks for it through
   // state_policy_action, so this fixed one is only its fallback.
@@ -139,6 +145,11 @@ class Passage final : public Model {
   double prior_lane_value(std::span<const double> s) const;
   // V_FO(s): the fully observed optimal return for s's own obstacles (BFS).
   double fully_observed_value(std::span<const double> s) const;
+
+ protected:
+  bool offers(Capability c) const override {
+    return c != Capability::belief_leaf || config_.leaf == PassageLeaf::lane_path_belief;
+  }
 
  private:
   std::span<const double> obstacles_of(std::span<const double> s) const {

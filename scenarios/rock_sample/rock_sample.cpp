@@ -263,10 +263,9 @@ void RockSample::observation_bounds(std::span<double> lo, std::span<double> hi) 
   hi[0] = 2.0;
 }
 
-bool RockSample::reward_bounds(double& r_min, double& r_max) const {
+void RockSample::reward_bounds(double& r_min, double& r_max) const {
   r_min = -100.0;
   r_max = 10.0;
-  return true;
 }
 
 double RockSample::despot_upper_bound(std::span<const double> s) const {

@@ -29,7 +29,15 @@ struct RockSampleConfig {
 
 // State: (x, y, rock mask, terminal). Bit i of the mask is 1 when rock i is
 // good. Observations are one number: BAD = 0, GOOD = 1, NONE = 2.
-class RockSample final : public Model {
+class RockSample final : public Model,
+public LeafHeuristic,
+public RolloutPolicy,
+public ObservationBounds,
+public DeterministicTransitions,
+public RewardBounds,
+public DespotUpperBound,
+public ParticleLowerBound,
+public DefaultPolicy {
  public:
   static constexpr int kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kSample = 4, kFirstCheck = 5;
   static constexpr double kBad = 0.0, kGood = 1.0, kNone = 2.0;
@@ -51,20 +59,16 @@ class RockSample final : public Model {
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double> s) const override { return s[3] != 0.0; }
   bool is_observation_informative(int action) const override { return action >= kFirstCheck; }
-  bool has_heuristic() const override { return config_.leaf == RockSampleConfig::Leaf::east; }
   int rollout_action(std::span<const double> s, Rng& rng) const override;
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
-  bool has_stochastic_transitions() const override { return false; }
 
-  bool reward_bounds(double& r_min, double& r_max) const override;
+  void reward_bounds(double& r_min, double& r_max) const override;
   // The MDP value (rock states known), the DESPOT code's default upper bound.
-  bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double> s) const override;
   // Going EAST until the exit, the DESPOT code's default lower bound. It is
   // evaluated in closed form, as RockSampleEastScenarioLowerBound does, so
   // there is no default-policy rollout (default_policy_action gives -1).
-  bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double> s) const override;
   int particle_lower_bound_action() const override { return kEast; }
   int default_policy_action(std::span<const double>, std::span<const double>) const override {
@@ -83,6 +87,11 @@ class RockSample final : public Model {
   // 10·γ^(size-1-x): the value of going EAST from column x.
   double east_value(int x) const;
   double mdp_value(int x, int y, std::uint64_t mask) const;
+
+ protected:
+  bool offers(Capability c) const override {
+    return c != Capability::leaf_heuristic || config_.leaf == RockSampleConfig::Leaf::east;
+  }
 
  private:
   RockSampleConfig config_;

@@ -227,10 +227,9 @@ void Tag::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   hi[0] = num_cells();
 }
 
-bool Tag::reward_bounds(double& r_min, double& r_max) const {
+void Tag::reward_bounds(double& r_min, double& r_max) const {
   r_min = -kTagReward;
   r_max = kTagReward;
-  return true;
 }
 
 double Tag::despot_upper_bound(std::span<const double> s) const {

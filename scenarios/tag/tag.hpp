@@ -19,7 +19,13 @@ struct TagConfig {
 
 // State: (robot cell, opponent cell, terminal). Observation: one number, the
 // robot's cell index, or num_cells() when robot and opponent share a cell.
-class Tag final : public Model {
+class Tag final : public Model,
+public ObservationBounds,
+public RewardBounds,
+public DespotUpperBound,
+public ParticleLowerBound,
+public DefaultPolicy,
+public StatePolicy {
  public:
   static constexpr int kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kTag = 4;
 
@@ -41,13 +47,11 @@ class Tag final : public Model {
   bool is_terminal(std::span<const double> s) const override { return s[2] != 0.0; }
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
 
-  bool reward_bounds(double& r_min, double& r_max) const override;
+  void reward_bounds(double& r_min, double& r_max) const override;
   // SP: the value of reaching the opponent along the shortest path and
   // tagging at once, as if it stood still (DESPOT's default upper bound).
-  bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double> s) const override;
   // TRIVIAL: moving forever, -1 / (1 - γ) (DESPOT's default particle bound).
-  bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double> s) const override;
   int particle_lower_bound_action() const override { return kNorth; }
   // MODE-MDP: the MDP action of the most likely state of the set.

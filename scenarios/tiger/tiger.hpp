@@ -17,7 +17,12 @@ struct TigerConfig {
 // State: 0 TIGER-LEFT, 1 TIGER-RIGHT. Actions: 0 LISTEN, 1 OPEN-LEFT, 2 OPEN-RIGHT.
 // Observation: one value, 0 = HEAR-LEFT, 1 = HEAR-RIGHT after LISTEN; after an
 // opening the fixed NONE value -1 (not informative, one tree branch).
-class Tiger final : public Model {
+class Tiger final : public Model,
+public LeafHeuristic,
+public ObservationBounds,
+public RewardBounds,
+public DespotUpperBound,
+public ParticleLowerBound {
  public:
   enum Action { kListen = 0, kOpenLeft = 1, kOpenRight = 2 };
   static constexpr int kTigerLeft = 0, kTigerRight = 1;
@@ -41,7 +46,6 @@ class Tiger final : public Model {
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double>) const override { return false; }
-  bool has_heuristic() const override { return config_.zero_leaf; }
   double heuristic(std::span<const double>, int, int) const override { return 0.0; }
   bool is_observation_informative(int action) const override { return action == kListen; }
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
@@ -49,16 +53,13 @@ class Tiger final : public Model {
   // DESPOT's bounds: the best reward (escaping) every step above, the blind
   // policy "listen forever" below; both over the infinite horizon, so valid
   // for any H.
-  bool reward_bounds(double& r_min, double& r_max) const override {
+  void reward_bounds(double& r_min, double& r_max) const override {
     r_min = kTigerReward;
     r_max = kEscapeReward;
-    return true;
   }
-  bool has_despot_upper_bound() const override { return true; }
   double despot_upper_bound(std::span<const double>) const override {
     return kEscapeReward / (1.0 - config_.discount);
   }
-  bool has_particle_lower_bound() const override { return true; }
   double particle_lower_bound(std::span<const double>) const override {
     return kListenReward / (1.0 - config_.discount);
   }
@@ -66,6 +67,11 @@ class Tiger final : public Model {
 
   // R(s, a): the reward depends on the state before the action.
   static double reward(int state, int action);
+
+ protected:
+  bool offers(Capability c) const override {
+    return c != Capability::leaf_heuristic || config_.zero_leaf;
+  }
 
  private:
   TigerConfig config_;

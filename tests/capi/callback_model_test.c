@@ -388,7 +388,7 @@ typedef struct faulty {
   light_dark_payload ld;
   int step_fails;          /* step returns 3 with a message */
   int nan_density;         /* obs_log_density gives NaN */
-  int too_many_consistent; /* sample_consistent_states claims n + 1 */
+  int too_many_consistent; /* sample_consistent_states claims n + 1 (1) or writes it (2) */
   double initial_failure;  /* sample_initial_state fails with this probability */
 } faulty;
 
@@ -435,8 +435,14 @@ static int faulty_consistent(void* payload, int action, const double* obs, size_
   (void)action;
   (void)obs;
   (void)rng;
-  if (!((faulty*)payload)->too_many_consistent) return 0;
+  const int mode = ((faulty*)payload)->too_many_consistent;
+  if (!mode) return 0;
   for (size_t i = 0; i < n; ++i) states[i] = 0.0;
+  if (mode == 2) {
+    states[n] = 0.0; /* one row more than asked for, but claims n */
+    *written = n;
+    return 0;
+  }
   *written = n + 1;
   return 0;
 }
@@ -493,6 +499,14 @@ static void test_failing_callbacks(void) {
     CHECK_STATUS(lbc_planner_update(p, 1, &impossible, 1), LBC_EMODEL);
     CHECK_MESSAGE("host model 'faulty': callback sample_consistent_states wrote");
     CHECK_MESSAGE("more than the");
+  }
+  f.too_many_consistent = 2;
+  CHECK_OK(lbc_planner_reset(p, 100));
+  {
+    const double impossible = 5000.0;
+    CHECK_STATUS(lbc_planner_update(p, 1, &impossible, 1), LBC_EMODEL);
+    CHECK_MESSAGE("host model 'faulty': callback sample_consistent_states wrote past its buffer, "
+                  "more than the 100 asked for");
   }
   f.too_many_consistent = 0;
 

@@ -85,4 +85,44 @@ typedef struct lbc_result_row_v1 {
   double mean_plan_time_s;
 } lbc_result_row_v1;
 
+struct lbc_rng;
+
+typedef struct lbc_model_callbacks_v1 {
+  uint32_t struct_size;
+  const char* name;
+  int state_dim;
+  int obs_dim;
+  int num_actions;
+  const char* const* action_names;
+  double discount;
+  int max_steps;
+  int (*sample_initial_state)(void* payload, struct lbc_rng* rng, double* state);
+  int (*step)(void* payload, const double* state, int action, struct lbc_rng* rng,
+              double* next_state, double* obs, double* reward, int* terminal);
+  int (*obs_log_density)(void* payload, const double* next_state, int action, const double* obs,
+                         double* log_density);
+  int (*obs_log_density_batch)(void* payload, const double* states, size_t n, int action,
+                               const double* obs, double* log_densities);
+  int (*predict_gaussian_observation)(void* payload, const double* next_state, int action,
+                                      double* mean, double* std, int* is_gaussian);
+  int (*is_terminal)(void* payload, const double* state, int* terminal);
+  int (*heuristic)(void* payload, const double* state, int prev_action, int depth,
+                   double* value);
+  int (*rollout_action)(void* payload, const double* state, struct lbc_rng* rng, int* action);
+  int (*despot_upper_bound)(void* payload, const double* state, double* value);
+  int (*particle_lower_bound)(void* payload, const double* state, double* value);
+  int (*sample_consistent_states)(void* payload, int action, const double* obs, size_t n,
+                                  struct lbc_rng* rng, double* states, size_t* written);
+  void* (*payload_clone)(void* payload);
+  void (*payload_free)(void* payload);
+  int has_reward_bounds;
+  double reward_min;
+  double reward_max;
+  int particle_lower_bound_action;
+  int deterministic_transitions;
+  const int* observation_informative;
+  const double* observation_lo;
+  const double* observation_hi;
+} lbc_model_callbacks_v1;
+
 #endif

@@ -70,6 +70,20 @@ SAME_PLACE(lbc_result_row, mean_episodes_per_step);
 SAME_PLACE(lbc_result_row, median_episodes_per_step);
 SAME_PLACE(lbc_result_row, mean_plan_time_s);
 NOT_SMALLER(lbc_result_row);
+SAME_PLACE(lbc_model_callbacks, name);
+SAME_PLACE(lbc_model_callbacks, num_actions);
+SAME_PLACE(lbc_model_callbacks, discount);
+SAME_PLACE(lbc_model_callbacks, max_steps);
+SAME_PLACE(lbc_model_callbacks, sample_initial_state);
+SAME_PLACE(lbc_model_callbacks, step);
+SAME_PLACE(lbc_model_callbacks, obs_log_density);
+SAME_PLACE(lbc_model_callbacks, heuristic);
+SAME_PLACE(lbc_model_callbacks, sample_consistent_states);
+SAME_PLACE(lbc_model_callbacks, payload_free);
+SAME_PLACE(lbc_model_callbacks, has_reward_bounds);
+SAME_PLACE(lbc_model_callbacks, particle_lower_bound_action);
+SAME_PLACE(lbc_model_callbacks, observation_hi);
+NOT_SMALLER(lbc_model_callbacks);
 
 enum { kCanary = 0xAB, kTail = 32 };
 
@@ -249,7 +263,70 @@ static void test_experiment_structs(void) {
   lbc_experiment_free(e);
 }
 
+/* A two-state chain as version-1 callbacks: reward 1 per step, the state
+   flips, observations carry nothing. */
+static int chain_initial(void* payload, struct lbc_rng* rng, double* state) {
+  (void)payload;
+  (void)rng;
+  state[0] = 0.0;
+  return 0;
+}
+
+static int chain_step(void* payload, const double* state, int action, struct lbc_rng* rng,
+                      double* next_state, double* obs, double* reward, int* terminal) {
+  (void)payload;
+  (void)action;
+  (void)rng;
+  next_state[0] = 1.0 - state[0];
+  obs[0] = 0.0;
+  *reward = 1.0;
+  *terminal = 0;
+  return 0;
+}
+
+static int chain_density(void* payload, const double* next_state, int action, const double* obs,
+                         double* log_density) {
+  (void)payload;
+  (void)next_state;
+  (void)action;
+  (void)obs;
+  *log_density = 0.0;
+  return 0;
+}
+
+/* A callback table from the first header is accepted, and plans. */
+static void test_callbacks_struct(void) {
+  BOXED(lbc_model_callbacks) box;
+  memset(&box, kCanary, sizeof box);
+  CHECK_OK(lbc_model_callbacks_init((lbc_model_callbacks*)&box.v, sizeof box.v));
+  CHECK(box.v.struct_size == sizeof(lbc_model_callbacks_v1) && box.v.heuristic == NULL);
+  CHECK(untouched(box.tail, kTail));
+  box.v.name = "chain_v1";
+  box.v.state_dim = 1;
+  box.v.obs_dim = 1;
+  box.v.num_actions = 2;
+  box.v.discount = 0.5;
+  box.v.max_steps = 3;
+  box.v.sample_initial_state = chain_initial;
+  box.v.step = chain_step;
+  box.v.obs_log_density = chain_density;
+  lbc_model* m = NULL;
+  CHECK_OK(lbc_model_create_callbacks(&m, (const lbc_model_callbacks*)&box.v, NULL));
+  lbc_planner* p = NULL;
+  CHECK_OK(lbc_planner_create(&p, m, "pomcp", NULL, 3));
+  CHECK_OK(lbc_planner_reset(p, 20));
+  lbc_budget budget;
+  CHECK_OK(lbc_budget_init(&budget, sizeof budget));
+  budget.episodes = 50;
+  int action = -1;
+  CHECK_OK(lbc_planner_plan(p, &budget, &action));
+  CHECK(action == 0 || action == 1);
+  lbc_planner_free(p);
+  lbc_model_free(m);
+}
+
 int main(void) {
+  test_callbacks_struct();
   test_init_functions();
   lbc_model* m = NULL;
   CHECK_OK(lbc_model_create(&m, "light_dark_1d", "max_steps = 40"));

@@ -16,7 +16,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Only what the discretiser reads: obs_dim, bounds, informativeness.
-class ObsModel final : public Model {
+class ObsModel final : public Model, public ObservationBounds {
  public:
   ObsModel(int dim, std::vector<double> lo, std::vector<double> hi, int uninformative = -1)
       : dim_(dim), lo_(std::move(lo)), hi_(std::move(hi)), uninformative_(uninformative) {}

@@ -80,7 +80,7 @@ TEST(SirFilter, ExtremeObservationStaysInTheLogDomain) {
 namespace {
 // A model whose observation can never be explained: every density is -inf and
 // there is no recovery hook.
-class Impossible final : public Model {
+class Impossible final : public Model, public ConsistentStateSampler {
  public:
   bool hook = false;
   std::string name() const override { return "impossible"; }

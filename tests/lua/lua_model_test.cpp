@@ -148,8 +148,9 @@ TEST_P(LuaLightDarkIdentity, SameDeclarationsAsTheNativeModel) {
   }
   EXPECT_EQ(lua->discount(), native.discount());
   EXPECT_EQ(lua->max_steps(), native.max_steps());
-  EXPECT_EQ(lua->has_heuristic(), native.has_heuristic());
-  EXPECT_EQ(lua->has_stochastic_transitions(), native.has_stochastic_transitions());
+  for (std::size_t c = 0; c < kCapabilityCount; ++c)
+    EXPECT_EQ(lua->has(Capability(c)), native.has(Capability(c)))
+        << capability_name(Capability(c)).key;
   double lo_n, hi_n, lo_l, hi_l;
   native.observation_bounds({&lo_n, 1}, {&hi_n, 1});
   lua->observation_bounds({&lo_l, 1}, {&hi_l, 1});
@@ -162,15 +163,13 @@ TEST_P(LuaLightDarkIdentity, SameDeclarationsAsTheNativeModel) {
     EXPECT_EQ(lua->is_terminal({&x, 1}), native.is_terminal({&x, 1})) << "s = " << s;
     EXPECT_EQ(lua->despot_upper_bound({&x, 1}), native.despot_upper_bound({&x, 1})) << s;
     EXPECT_EQ(lua->particle_lower_bound({&x, 1}), native.particle_lower_bound({&x, 1})) << s;
-    EXPECT_EQ(lua->state_policy_action({&x, 1}), native.state_policy_action({&x, 1}));
   }
   // DESPOT's hooks.
   double lo_r = 0, hi_r = 0, lo_rl = 1, hi_rl = 1;
-  EXPECT_EQ(lua->reward_bounds(lo_rl, hi_rl), native.reward_bounds(lo_r, hi_r));
+  lua->reward_bounds(lo_rl, hi_rl);
+  native.reward_bounds(lo_r, hi_r);
   EXPECT_EQ(lo_rl, lo_r);
   EXPECT_EQ(hi_rl, hi_r);
-  EXPECT_EQ(lua->has_despot_upper_bound(), native.has_despot_upper_bound());
-  EXPECT_EQ(lua->has_particle_lower_bound(), native.has_particle_lower_bound());
   EXPECT_EQ(lua->particle_lower_bound_action(), native.particle_lower_bound_action());
   Rng rng(17);
   for (int set = 0; set < 50; ++set) {

@@ -598,7 +598,7 @@ TEST(LuaErrors, HeuristicAndTerminalResults) {
   EXPECT_ERROR(call_error(spec,
                           [](const Model& m) {
                             double s = 0;
-                            m.heuristic({&s, 1}, 0, 1);
+                            m.find<LeafHeuristic>()->heuristic({&s, 1}, 0, 1);
                           }),
                ErrorCode::model,
                "model function 'heuristic' (defined at bad_model.lua:9): returned NaN");
@@ -669,20 +669,20 @@ TEST(LuaErrors, DespotHooks) {
   EXPECT_ERROR(call_error(spec,
                           [](const Model& m) {
                             const double states[2] = {0, 1}, weights[2] = {0.5, 0.5};
-                            m.default_policy_action(states, weights);
+                            m.find<DefaultPolicy>()->default_policy_action(states, weights);
                           }),
                ErrorCode::script, "the result is not an action index 1..2 (or nil)");
   EXPECT_ERROR(call_error(spec,
                           [](const Model& m) {
                             double s = 0;
-                            m.state_policy_action({&s, 1});
+                            m.find<StatePolicy>()->state_policy_action({&s, 1});
                           }),
                ErrorCode::script,
                "model function 'state_policy_action' (defined at bad_model.lua:9)");
   EXPECT_ERROR(call_error(spec,
                           [](const Model& m) {
                             double s = 0;
-                            m.despot_upper_bound({&s, 1});
+                            m.find<DespotUpperBound>()->despot_upper_bound({&s, 1});
                           }),
                ErrorCode::model, "returned an infinite value");
   EXPECT_ERROR(load_error(source_spec(
@@ -704,9 +704,9 @@ TEST(LuaErrors, DespotHooks) {
                                         "and states[3][1] == 7 then return 2 end return nil end")))
                          ->create();
   const double states[3] = {1, 2, 7}, weights[3] = {0.5, 0.25, 0.25};
-  EXPECT_EQ(probe->default_policy_action(states, weights), 1);
-  EXPECT_EQ(probe->default_policy_action(std::span<const double>(states, 2),
+  EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(states, weights), 1);
+  EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(std::span<const double>(states, 2),
                                          std::span<const double>(weights, 2)),
             -1);
-  EXPECT_EQ(probe->default_policy_action(states, weights), 1);
+  EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(states, weights), 1);
 }

@@ -776,7 +776,7 @@ TEST(Factory4DofModel, HeuristicIsTheJointDistanceValue) {
   EXPECT_NEAR(model.heuristic(s, 3, 4), -(1 - g7) / 0.02 + 1000 * g7, 1e-9);
   const std::array<double, 8> colliding = {std::atan2(2.0, 1.0), 0, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(model.heuristic(colliding, 0, 2), 0.0);
-  EXPECT_TRUE(model.has_heuristic());
+  EXPECT_TRUE(model.has(Capability::leaf_heuristic));
 }
 
 TEST(Factory4DofModel, RegistryDefaultsAndSwitches) {
@@ -960,5 +960,5 @@ TEST(Factory4DofPathDistance, MovesFollowCollisionFreeGridPaths) {
   auto a = factory->create(), b = factory->create();
   EXPECT_EQ(dynamic_cast<Factory4Dof&>(*a).config().cost_to_go,
             dynamic_cast<Factory4Dof&>(*b).config().cost_to_go);
-  EXPECT_DOUBLE_EQ(a->heuristic(s, 0, 1), model.heuristic(s, 0, 1));
+  EXPECT_DOUBLE_EQ(a->find<LeafHeuristic>()->heuristic(s, 0, 1), model.heuristic(s, 0, 1));
 }

@@ -70,7 +70,7 @@ TEST(Passage, DefaultsAreTheSpecValues) {
   EXPECT_THROW(m.action_name(4), Error);
   EXPECT_EQ(m.discount(), 0.95);
   EXPECT_EQ(m.max_steps(), 50);
-  EXPECT_FALSE(m.has_stochastic_transitions());
+  EXPECT_TRUE(m.has(Capability::deterministic_transitions));
   EXPECT_TRUE(m.is_observation_informative(Passage::kScan));
   for (int a : {Passage::kForward, Passage::kLeft, Passage::kRight})
     EXPECT_FALSE(m.is_observation_informative(a));
@@ -88,12 +88,13 @@ TEST(Passage, RegisteredWithParameters) {
   spec.scenario = "passage";
   auto model = registry.make_model(spec)->create();
   EXPECT_EQ(model->name(), "passage");
-  EXPECT_EQ(model->make_belief_leaf(), nullptr);  // default leaf: lane
+  EXPECT_FALSE(model->has(Capability::belief_leaf));  // default leaf: lane
 
   spec.params.set("leaf", std::string("lane_path_belief"));
   spec.params.set("backward_action", true);
   model = registry.make_model(spec)->create();
-  EXPECT_NE(model->make_belief_leaf(), nullptr);
+  ASSERT_TRUE(model->has(Capability::belief_leaf));
+  EXPECT_NE(model->find<BeliefLeafFactory>()->make_belief_leaf(), nullptr);
   EXPECT_EQ(model->num_actions(), 5);
 
   ModelSpec bad;
@@ -844,7 +845,7 @@ TEST(PassagePathBelief, EdgeCases) {
 TEST(Passage, DespotBoundsBracketAndMatchTheLanePolicy) {
   Passage m;
   double r_min = 0.0, r_max = 0.0;
-  ASSERT_TRUE(m.reward_bounds(r_min, r_max));
+  m.reward_bounds(r_min, r_max);
   EXPECT_EQ(r_min, -1000.0);
   EXPECT_EQ(r_max, 1000.0);
   Rng rng(7);

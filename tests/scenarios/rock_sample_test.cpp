@@ -190,7 +190,7 @@ TEST(RockSample, LegalRolloutPicksUniformlyAmongTheLegalActions) {
   RockSampleConfig c;
   c.leaf = RockSampleConfig::Leaf::legal_rollout;
   const RockSample m(c);
-  EXPECT_FALSE(m.has_heuristic());
+  EXPECT_FALSE(m.has(Capability::leaf_heuristic));
   Rng rng(5);
   auto frequencies = [&](double x, double y) {
     const double s[4] = {x, y, 255.0, 0.0};

@@ -50,7 +50,7 @@ class ToyModel : public Model {
 };
 
 // A bandit: reward rewards[a], the state never changes.
-class Bandit final : public ToyModel {
+class Bandit final : public ToyModel, public LeafHeuristic {
  public:
   explicit Bandit(std::vector<double> rewards) : rewards_(std::move(rewards)) {}
   std::string name() const override { return "bandit"; }
@@ -62,7 +62,6 @@ class Bandit final : public ToyModel {
     o[0] = 0.0;
     return {rewards_[static_cast<std::size_t>(a)], false};
   }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double>, int, int) const override { return 0.0; }
 
  private:
@@ -70,7 +69,7 @@ class Bandit final : public ToyModel {
 };
 
 // One action, reward 1 per step, a constant heuristic 5, discount 0.5.
-class Chain final : public ToyModel {
+class Chain final : public ToyModel, public LeafHeuristic {
  public:
   std::string name() const override { return "chain"; }
   int num_actions() const override { return 1; }
@@ -81,14 +80,13 @@ class Chain final : public ToyModel {
     o[0] = 0.0;
     return {1.0, false};
   }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double>, int, int) const override { return 5.0; }
 };
 
 // Two stages, discount 0.5, heuristic 0. At t = 0: action 0 goes on (reward 0),
 // action 1 ends the episode with -10. At t = 1: action 0 earns 1, action 1
 // earns 0, and the episode ends.
-class TwoStage final : public ToyModel {
+class TwoStage final : public ToyModel, public LeafHeuristic {
  public:
   std::string name() const override { return "two_stage"; }
   int num_actions() const override { return 2; }
@@ -103,7 +101,6 @@ class TwoStage final : public ToyModel {
     sn[0] = 9.0;
     return {a == 0 ? 1.0 : 0.0, true};
   }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double>, int, int) const override { return 0.0; }
 };
 

@@ -80,6 +80,10 @@ struct SirReport {
 // consistent-state hook or ignores the observation.
 inline constexpr double kDefaultMaxProposalFactor = 10.0;
 
+// What the filter uses of a model when the model has it (capabilities.hpp).
+inline const CapabilityNeeds kSirFilterNeeds{
+    {}, {Capability::consistent_states, Capability::deterministic_transitions}};
+
 class SirFilter {
  public:
   struct Options {
@@ -102,6 +106,8 @@ class SirFilter {
 
  private:
   const Model& model_;
+  const ConsistentStateSampler* consistent_states_;
+  bool stochastic_transitions_;
   Options options_;
   // Scratch reused between updates.
   ParticleBelief proposed_;

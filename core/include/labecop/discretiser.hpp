@@ -44,6 +44,9 @@ struct DiscretiserConfig {
 
 class ObservationBranches;
 
+// The distance discretiser scales by observation bounds when the model has them.
+inline const CapabilityNeeds kDiscretiserNeeds{{}, {Capability::observation_bounds}};
+
 class ObservationDiscretiser {
  public:
   // Reads obs_dim, observation_bounds and is_observation_informative from the

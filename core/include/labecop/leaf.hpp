@@ -20,6 +20,8 @@ class LeafEstimator {
 
  private:
   const Model& model_;
+  const LeafHeuristic* heuristic_;
+  const RolloutPolicy* rollout_;
   int max_depth_;
   std::vector<double> s_, s_next_, o_;
 };

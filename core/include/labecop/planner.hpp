@@ -79,6 +79,9 @@ struct SolverInfo {
   std::string name;
   std::string doc;
   ParamTable params;
+  // What the solver asks of a model (capabilities.hpp); create() refuses a
+  // model that misses a required capability with Error(unsupported).
+  CapabilityNeeds needs;
   // The model must outlive the planner. `params` are resolved (defaults in).
   std::function<std::unique_ptr<Planner>(const Model& model, const Params& params,
                                          std::uint64_t seed)>

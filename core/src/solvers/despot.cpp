@@ -18,6 +18,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, std::uint64_t seed)
     : model_(model),
+      bounds_(model),
       options_(options),
       discretiser_(options.discretisation, model),
       rng_(seed),
@@ -26,25 +27,13 @@ DespotPlanner::DespotPlanner(const Model& model, const DespotOptions& options, s
       state_dim_(model.state_dim()),
       obs_dim_(model.obs_dim()),
       discount_(model.discount()),
-      lower_bound_action_(model.particle_lower_bound_action()),
+      lower_bound_action_(bounds_.particle_lower_bound_action()),
       has_default_policy_(true) {
   if (options.num_scenarios < 1 || options.search_depth < 1 || options.lambda < 0.0 ||
       options.max_policy_sim_len < 0 || !(options.xi >= 0.0 && options.xi <= 1.0))
     throw Error(ErrorCode::invalid,
                 "despot: need num_scenarios >= 1, search_depth >= 1, lambda >= 0, "
                 "max_policy_sim_len >= 0 and 0 <= xi <= 1");
-  double r_min = 0.0, r_max = 0.0;
-  const bool reward_bounds = model.reward_bounds(r_min, r_max);
-  std::string missing;
-  if (!model.has_despot_upper_bound() && !reward_bounds)
-    missing += "an upper bound (Model::despot_upper_bound)";
-  if (!model.has_particle_lower_bound() && !reward_bounds)
-    missing += std::string(missing.empty() ? "" : " and ") +
-               "a particle lower bound (Model::particle_lower_bound)";
-  if (!missing.empty())
-    throw Error(ErrorCode::unsupported, "despot: model '" + model.name() + "' lacks " + missing +
-                                            ", and declares no reward bounds "
-                                            "(Model::reward_bounds) to fall back on");
   if (lower_bound_action_ < 0 || lower_bound_action_ >= num_actions_)
     throw Error(ErrorCode::model, "despot: model '" + model.name() +
                                       "' gives an invalid particle_lower_bound_action");
@@ -118,7 +107,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
   auto particle_bound = [&] {
     double v = 0.0;
     for (std::size_t i = 0; i < count; ++i)
-      v += w[i] * model_.particle_lower_bound(states.subspan(i * sd, sd));
+      v += w[i] * bounds_.particle_lower_bound(states.subspan(i * sd, sd));
     return v;
   };
   first_action = lower_bound_action_;
@@ -127,7 +116,7 @@ double DespotPlanner::policy_value(int level, std::size_t count, int depth, int 
   // The streams are exhausted, or the policy has run long enough.
   if (depth >= options_.search_depth || steps >= options_.max_policy_sim_len)
     return particle_bound();
-  const int action = model_.default_policy_action(states, w);
+  const int action = bounds_.default_policy_action(states, w);
   if (action < 0) {
     has_default_policy_ = false;
     return particle_bound();
@@ -190,7 +179,7 @@ double DespotPlanner::upper_bound_value(std::span<const double> states) const {
   const auto sd = static_cast<std::size_t>(state_dim_);
   double u = 0.0;
   for (std::size_t i = 0; i < states.size() / sd; ++i)
-    u += weights_[0] * model_.despot_upper_bound(states.subspan(i * sd, sd));
+    u += weights_[0] * bounds_.upper_bound(states.subspan(i * sd, sd));
   return u;
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "despot_bounds.hpp"
 #include "labecop/discretiser.hpp"
 #include "labecop/planner.hpp"
 #include "labecop/rng.hpp"
@@ -99,6 +100,7 @@ class DespotPlanner final : public Planner {
   void set_to_default(int v);
 
   const Model& model_;
+  DespotBounds bounds_;
   DespotOptions options_;
   ObservationDiscretiser discretiser_;
   Rng rng_;

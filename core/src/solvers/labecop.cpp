@@ -78,7 +78,9 @@ LabecopPlanner::LabecopPlanner(const Model& model, const LabecopOptions& options
       obs_dim_(static_cast<std::size_t>(model.obs_dim())),
       num_actions_(model.num_actions()) {
   if (options_.max_depth <= 0) options_.max_depth = default_max_depth(model.discount());
-  if (options_.belief_leaf) belief_leaf_ = model.make_belief_leaf();
+  gaussian_ = model.find<GaussianObservation>();
+  const auto* belief_leaves = model.find<BeliefLeafFactory>();
+  if (options_.belief_leaf && belief_leaves) belief_leaf_ = belief_leaves->make_belief_leaf();
   if (num_actions_ < 1 || num_actions_ >= kNoAction)
     throw Error(ErrorCode::unsupported, "labecop: the model must have 1..65534 actions");
   next_state_.resize(dim_);
@@ -134,8 +136,9 @@ void LabecopPlanner::append_entry(Node& node, std::uint32_t state, std::uint16_t
   const std::size_t at = node.pred.size();
   node.pred.resize(at + stride, 0.0);
   const bool ok = produced_by >= 0 && model_.is_observation_informative(produced_by) &&
-                  model_.predict_gaussian_observation(stored_state(state), produced_by,
-                                                      pred_mean_scratch_, pred_std_scratch_);
+                  gaussian_ &&
+                  gaussian_->predict_gaussian_observation(stored_state(state), produced_by,
+                                                          pred_mean_scratch_, pred_std_scratch_);
   if (ok) {
     double log_norm = 0.0;
     for (std::size_t k = 0; k < obs_dim_; ++k) {

@@ -148,7 +148,8 @@ void PomcpowPlanner::insert_child(int ha, int child) {
   ++slots_used_;
 }
 
-void PomcpowPlanner::add_particle(int hao, std::span<const double> s, double reward, double log_z) {
+void PomcpowPlanner::add_particle(int hao, std::span<const double> s, const StepResult& step,
+                                  double log_z) {
   ParticleSet& set =
       particle_pool_[static_cast<std::size_t>(h_particles_[static_cast<std::size_t>(hao)])];
   if (set.cumulative.empty()) {
@@ -160,7 +161,8 @@ void PomcpowPlanner::add_particle(int hao, std::span<const double> s, double rew
   }
   const double w = std::exp(log_z - set.log_ref);
   set.states.insert(set.states.end(), s.begin(), s.end());
-  set.rewards.push_back(reward);
+  set.rewards.push_back(step.reward);
+  set.terminal.push_back(step.terminal ? 1 : 0);
   set.cumulative.push_back((set.cumulative.empty() ? 0.0 : set.cumulative.back()) + w);
 }
 
@@ -173,7 +175,6 @@ std::size_t PomcpowPlanner::sample_particle(int hao) {
 }
 
 double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, int depth) {
-  if (model_.is_terminal(s)) return 0.0;
   if (depth > steps_left_) return 0.0;  // the run ends here: nothing more to earn
   if (depth > max_depth_) return leaf_(s, a_prev, depth, rng_);  // the solver's own cap
   stats_.max_depth_reached = std::max(stats_.max_depth_reached, depth);
@@ -205,7 +206,7 @@ double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, in
                         "': Z(o | s') = 0 for the state that generated o (action " +
                         model_.action_name(action) + ")");
       hao = new_observation_node(o);
-      add_particle(hao, s_next, step.reward, log_z);
+      add_particle(hao, s_next, step, log_z);
       ++a_children_[iha];
       insert_child(ha, hao);
       created = true;
@@ -216,7 +217,8 @@ double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, in
   double total;
   if (created) {
     const int child_depth = depth + 1;
-    const double leaf = child_depth > steps_left_ ? 0.0 : leaf_(s_next, action, child_depth, rng_);
+    const bool ends = step.terminal || child_depth > steps_left_;
+    const double leaf = ends ? 0.0 : leaf_(s_next, action, child_depth, rng_);
     total = step.reward + discount_ * leaf;
   } else {
     if (!widened || options_.resample_repeat) {
@@ -226,7 +228,7 @@ double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, in
     // Otherwise (the repeat case) hao is the child the generated observation matched.
     const double log_z = checked_log_density(
         model_.obs_log_density(s_next, action, observation(hao)), model_, action);
-    add_particle(hao, s_next, step.reward, log_z);
+    add_particle(hao, s_next, step, log_z);
     const std::size_t k = sample_particle(hao);
     const ParticleSet& set =
         particle_pool_[static_cast<std::size_t>(h_particles_[static_cast<std::size_t>(hao)])];
@@ -234,7 +236,8 @@ double PomcpowPlanner::simulate(int h, std::span<const double> s, int a_prev, in
     std::copy_n(set.states.begin() + static_cast<std::ptrdiff_t>(k * sd), sd, resampled.begin());
     // Decision D11 (docs/solvers.md §POMCPOW.4): the reward stored with the resampled pair.
     const double stored_reward = set.rewards[k];
-    total = stored_reward + discount_ * simulate(hao, resampled, action, depth + 1);
+    const bool ends = set.terminal[k] != 0;
+    total = stored_reward + (ends ? 0.0 : discount_ * simulate(hao, resampled, action, depth + 1));
   }
 
   ++a_n_[iha];

@@ -61,11 +61,13 @@ class PomcpowPlanner final : public Planner {
   struct ParticleSet {
     std::vector<double> states;
     std::vector<double> rewards;
+    std::vector<char> terminal;  // step()'s flag for each state: the authority on terminality
     std::vector<double> cumulative;
     double log_ref = 0.0;
     void clear() {
       states.clear();
       rewards.clear();
+      terminal.clear();
       cumulative.clear();
       log_ref = 0.0;
     }
@@ -76,7 +78,7 @@ class PomcpowPlanner final : public Planner {
   void expand_actions(int h);
   int select_action_node(int h);
   double simulate(int h, std::span<const double> s, int a_prev, int depth);
-  void add_particle(int hao, std::span<const double> s, double reward, double log_z);
+  void add_particle(int hao, std::span<const double> s, const StepResult& step, double log_z);
   std::size_t sample_particle(int hao);
   int find_child(int ha, std::span<const double> o) const;
   void insert_child(int ha, int child);

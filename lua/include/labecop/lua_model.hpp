@@ -59,7 +59,19 @@ class LuaModelFactory final : public ModelFactory {
 };
 
 // A Model whose functions are those of the script's model table.
-class LuaModel final : public Model {
+// It inherits every capability a script can supply; offers() says which the
+// script's table really defines.
+class LuaModel final : public Model,
+                       public GaussianObservation,
+                       public LeafHeuristic,
+                       public ObservationBounds,
+                       public ConsistentStateSampler,
+                       public DeterministicTransitions,
+                       public RewardBounds,
+                       public DespotUpperBound,
+                       public ParticleLowerBound,
+                       public DefaultPolicy,
+                       public StatePolicy {
  public:
   explicit LuaModel(std::shared_ptr<const LuaScript> script);
   ~LuaModel() override;
@@ -86,17 +98,13 @@ class LuaModel final : public Model {
                                     std::span<double> mean, std::span<double> std) const override;
 
   bool is_observation_informative(int action) const override;
-  bool has_heuristic() const override;
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
   std::size_t sample_consistent_states(int action, std::span<const double> o, std::size_t n,
                                        Rng& rng, std::span<double> out) const override;
-  bool has_stochastic_transitions() const override;
 
-  bool reward_bounds(double& r_min, double& r_max) const override;
-  bool has_despot_upper_bound() const override;
+  void reward_bounds(double& r_min, double& r_max) const override;
   double despot_upper_bound(std::span<const double> s) const override;
-  bool has_particle_lower_bound() const override;
   double particle_lower_bound(std::span<const double> s) const override;
   int particle_lower_bound_action() const override;
   int default_policy_action(std::span<const double> states,
@@ -117,6 +125,9 @@ class LuaModel final : public Model {
   std::uint64_t allocations() const;
 
   struct Impl;
+
+ protected:
+  bool offers(Capability c) const override;
 
  private:
   std::unique_ptr<Impl> impl_;

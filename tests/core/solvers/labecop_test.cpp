@@ -21,7 +21,7 @@ ParticleBelief sample_belief(const Model& m, std::size_t n, std::uint64_t seed) 
 // Depth-counting chain: the state is the step index t, terminal at t = 3;
 // rewards r(t, a) from a table; the observation is uninformative, so every
 // weight is 1 and LABECOP is open-loop UCT over action sequences (docs/solvers.md §LABECOP.9).
-class Chain final : public Model {
+class Chain final : public Model, public LeafHeuristic {
  public:
   static constexpr double kReward[3][2] = {{1.0, 0.0}, {0.0, 2.0}, {0.5, -1.0}};
   std::string name() const override { return "chain"; }
@@ -44,7 +44,6 @@ class Chain final : public Model {
   }
   bool is_observation_informative(int) const override { return false; }
   bool is_terminal(std::span<const double> s) const override { return s[0] >= 3; }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double> s, int, int) const override {
     return s[0] >= 3 ? 0.0 : 0.25 * (s[0] + 1);
   }

@@ -190,7 +190,7 @@ TEST(Pomcpow, RegisteredWithTheSpecParameters) {
 // Tiger with a leaf value of 0 (it reads nothing): Tiger has no heuristic,
 // and random-rollout leaves (opening doors at random, about -45 a step) swamp
 // the differences the decisions turn on.
-class TigerZeroLeaf final : public Model {
+class TigerZeroLeaf final : public Model, public LeafHeuristic {
  public:
   explicit TigerZeroLeaf(int horizon) : tiger_(TigerConfig{horizon, 0.95}) {}
   std::string name() const override { return "tiger_zero_leaf"; }
@@ -213,7 +213,6 @@ class TigerZeroLeaf final : public Model {
   }
   bool is_terminal(std::span<const double>) const override { return false; }
   bool is_observation_informative(int a) const override { return a == Tiger::kListen; }
-  bool has_heuristic() const override { return true; }
   double heuristic(std::span<const double>, int, int) const override { return 0.0; }
 
  private:
@@ -324,4 +323,59 @@ TEST(Pomcpow, BeatsTheBestOpenLoopPolicyOnLightDark1D) {
   std::printf("POMCPOW LightDark1D: %.2f +- %.2f over %d runs (open loop %.2f)\n", s.mean, s.ci95,
               s.runs, open_loop);
   EXPECT_GT(s.mean, open_loop + 10.0);
+}
+
+namespace {
+
+// Tiger where opening a door ends the run, known only from step()'s flag:
+// is_terminal says false for every state, as a host model without an
+// is_terminal callback does. No heuristic: leaves are random rollouts.
+class TigerEndsOnOpen final : public Model {
+ public:
+  std::string name() const override { return "tiger_ends_on_open"; }
+  int state_dim() const override { return 1; }
+  int obs_dim() const override { return 1; }
+  int num_actions() const override { return 3; }
+  std::string action_name(int a) const override { return std::to_string(a); }
+  double discount() const override { return 0.95; }
+  int max_steps() const override { return 10; }
+  void sample_initial_state(Rng&, std::span<double> s) const override { s[0] = 0.0; }
+  StepResult step(std::span<const double> s, int a, Rng& rng, std::span<double> sn,
+                  std::span<double> o) const override {
+    sn[0] = s[0];
+    if (a == Tiger::kListen) {
+      o[0] = rng.uniform() < 0.85 ? s[0] : 1.0 - s[0];
+      return {-1.0, false};
+    }
+    o[0] = 0.0;
+    const bool eaten = (a == Tiger::kOpenLeft) == (s[0] == Tiger::kTigerLeft);
+    return {eaten ? -100.0 : 10.0, true};
+  }
+  double obs_log_density(std::span<const double> sn, int a,
+                         std::span<const double> o) const override {
+    if (a != Tiger::kListen) return 0.0;
+    return std::log(o[0] == sn[0] ? 0.85 : 0.15);
+  }
+  bool is_terminal(std::span<const double>) const override { return false; }
+  bool is_observation_informative(int a) const override { return a == Tiger::kListen; }
+};
+
+}  // namespace
+
+// The value of a terminal action is its one reward: nothing is simulated past
+// a state that step() called terminal, whatever is_terminal says.
+TEST(Pomcpow, TerminalFlagOfStepEndsTheSimulationWithoutIsTerminal) {
+  const TigerEndsOnOpen m;
+  const double left = Tiger::kTigerLeft;
+  ParticleBelief b(1);
+  for (int i = 0; i < 20; ++i) b.push_back({&left, 1});
+  const Registry reg;
+  for (const char* solver : {"pomcpow", "pomcp", "abt", "labecop"}) {
+    auto planner = reg.make_planner(solver, m, Params{}, 5);
+    planner->plan(b, Budget{0.0, 3000}, 10);
+    const PlanStats& stats = planner->last_stats();
+    ASSERT_EQ(stats.root_q.size(), 3u) << solver;
+    EXPECT_EQ(stats.root_q[Tiger::kOpenRight], 10.0) << solver;
+    EXPECT_EQ(stats.root_q[Tiger::kOpenLeft], -100.0) << solver;
+  }
 }

@@ -148,6 +148,7 @@ class LabecopPlanner final : public Planner {
   }
 
   const Model& model_;
+  const GaussianObservation* gaussian_ = nullptr;
   LabecopOptions options_;
   Rng rng_;
   LeafEstimator leaf_;
