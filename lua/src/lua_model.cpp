@@ -170,6 +170,7 @@ int LuaModel::state_policy_action(std::span<const double> s) const {
 
 int LuaModel::default_policy_action(std::span<const double> states,
                                     std::span<const double> weights) const {
+  if (!impl_->table.default_policy_action.defined()) return -1;  // "none", as offers() says
   return impl_->calls.default_policy_action(states, weights);
 }
 

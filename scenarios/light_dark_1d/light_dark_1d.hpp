@@ -79,7 +79,9 @@ public DefaultPolicy {
 
  protected:
   bool offers(Capability c) const override {
-    return c != Capability::leaf_heuristic || !config_.rollout_leaf;
+    if (c == Capability::leaf_heuristic) return !config_.rollout_leaf;
+    if (c == Capability::default_policy) return config_.qmdp_default_policy;
+    return true;
   }
 
  private:
