@@ -210,11 +210,11 @@ class CallbackModel final : public labecop::Model,
     const bool guard_intact = std::all_of(rows.end() - static_cast<std::ptrdiff_t>(dim), rows.end(),
                                           [](double x) { return same_bits(x, kGuard); });
     if (written > n || !guard_intact)
-      fail("sample_consistent_states",
-           (written > n ? "wrote " + std::to_string(written) + " states"
-                        : std::string("wrote past its buffer")) +
-               ", more than the " + std::to_string(n) + " asked for");
-    check_finite("sample_consistent_states", "states", std::span<const double>(rows).first(written * dim));
+      fail("sample_consistent_states", (written > n ? "wrote " + std::to_string(written) + " states"
+                                                    : std::string("wrote past its buffer")) +
+                                           ", more than the " + std::to_string(n) + " asked for");
+    check_finite("sample_consistent_states", "states",
+                 std::span<const double>(rows).first(written * dim));
     std::copy_n(rows.begin(), static_cast<std::ptrdiff_t>(written * dim), out.begin());
     return written;
   }
@@ -240,16 +240,26 @@ class CallbackModel final : public labecop::Model,
   bool offers(labecop::Capability c) const override {
     using labecop::Capability;
     switch (c) {
-      case Capability::gaussian_observation: return cb_.predict_gaussian_observation != nullptr;
-      case Capability::leaf_heuristic: return cb_.heuristic != nullptr;
-      case Capability::rollout_policy: return cb_.rollout_action != nullptr;
-      case Capability::observation_bounds: return !table_->obs_lo.empty();
-      case Capability::consistent_states: return cb_.sample_consistent_states != nullptr;
-      case Capability::deterministic_transitions: return cb_.deterministic_transitions != 0;
-      case Capability::reward_bounds: return cb_.has_reward_bounds != 0;
-      case Capability::despot_upper_bound: return cb_.despot_upper_bound != nullptr;
-      case Capability::particle_lower_bound: return cb_.particle_lower_bound != nullptr;
-      default: return false;
+      case Capability::gaussian_observation:
+        return cb_.predict_gaussian_observation != nullptr;
+      case Capability::leaf_heuristic:
+        return cb_.heuristic != nullptr;
+      case Capability::rollout_policy:
+        return cb_.rollout_action != nullptr;
+      case Capability::observation_bounds:
+        return !table_->obs_lo.empty();
+      case Capability::consistent_states:
+        return cb_.sample_consistent_states != nullptr;
+      case Capability::deterministic_transitions:
+        return cb_.deterministic_transitions != 0;
+      case Capability::reward_bounds:
+        return cb_.has_reward_bounds != 0;
+      case Capability::despot_upper_bound:
+        return cb_.despot_upper_bound != nullptr;
+      case Capability::particle_lower_bound:
+        return cb_.particle_lower_bound != nullptr;
+      default:
+        return false;
     }
   }
 

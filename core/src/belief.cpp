@@ -145,9 +145,9 @@ SirReport SirFilter::update(ParticleBelief& belief, int action, std::span<const 
   }
   if (proposed_.empty()) {
     std::vector<double> consistent(n * static_cast<std::size_t>(model_.state_dim()));
-    const std::size_t got =
-        consistent_states_ ? consistent_states_->sample_consistent_states(action, o, n, rng, consistent)
-                           : 0;
+    const std::size_t got = consistent_states_ ? consistent_states_->sample_consistent_states(
+                                                     action, o, n, rng, consistent)
+                                               : 0;
     if (got > 0) {
       report.recovered_by_hook = true;
       for (std::size_t i = 0; i < got; ++i)

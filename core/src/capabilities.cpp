@@ -32,7 +32,10 @@ void require_capabilities(std::string_view who, const CapabilityNeeds& needs, co
     if (met) continue;
     missing += missing.empty() ? "" : "; ";
     missing += std::string(who) + " needs " + alternatives(group) + "; model '" + model.name() +
-               "' has " + (group.size() == 1 ? "none" : group.size() == 2 ? "neither" : "none of them");
+               "' has " +
+               (group.size() == 1   ? "none"
+                : group.size() == 2 ? "neither"
+                                    : "none of them");
   }
   if (!missing.empty()) throw Error(ErrorCode::unsupported, missing);
 }

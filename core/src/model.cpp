@@ -25,9 +25,7 @@ bool has_capability(const Model& model, Capability c, CapabilityList<C...>) {
 
 }  // namespace
 
-bool Model::has(Capability c) const {
-  return has_capability(*this, c, AllCapabilities{});
-}
+bool Model::has(Capability c) const { return has_capability(*this, c, AllCapabilities{}); }
 
 double checked_log_density(double value, const Model& model, int action) {
   if (std::isnan(value) || value == std::numeric_limits<double>::infinity())

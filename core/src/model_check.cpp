@@ -179,10 +179,9 @@ std::vector<std::string> smoke_check(const Model& model, std::uint64_t seed) {
   lines.push_back("observation_bounds -> " + format_vector(lo) + " .. " + format_vector(hi));
   std::vector<double> consistent(4 * state_dim);
   const auto* sampler = model.find<ConsistentStateSampler>();
-  const std::size_t got =
-      sampler ? sampler->sample_consistent_states(sweep.batch_action, sweep.batch_obs, 4, rng,
-                                                  consistent)
-              : 0;
+  const std::size_t got = sampler ? sampler->sample_consistent_states(
+                                        sweep.batch_action, sweep.batch_obs, 4, rng, consistent)
+                                  : 0;
   if (got > 0)
     lines.push_back("sample_consistent_states(n = 4) -> " + std::to_string(got) + " states");
   return lines;

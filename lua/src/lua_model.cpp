@@ -66,16 +66,26 @@ bool LuaModel::has_gaussian_prediction() const {
 bool LuaModel::offers(Capability c) const {
   const ModelTable& t = impl_->table;
   switch (c) {
-    case Capability::gaussian_observation: return t.predict_gaussian_observation.defined();
-    case Capability::leaf_heuristic: return t.heuristic.defined();
-    case Capability::consistent_states: return t.sample_consistent_states.defined();
-    case Capability::deterministic_transitions: return !t.stochastic_transitions;
-    case Capability::reward_bounds: return t.has_reward_bounds;
-    case Capability::despot_upper_bound: return t.despot_upper_bound.defined();
-    case Capability::particle_lower_bound: return t.particle_lower_bound.defined();
-    case Capability::default_policy: return t.default_policy_action.defined();
-    case Capability::state_policy: return t.state_policy_action.defined();
-    default: return true;
+    case Capability::gaussian_observation:
+      return t.predict_gaussian_observation.defined();
+    case Capability::leaf_heuristic:
+      return t.heuristic.defined();
+    case Capability::consistent_states:
+      return t.sample_consistent_states.defined();
+    case Capability::deterministic_transitions:
+      return !t.stochastic_transitions;
+    case Capability::reward_bounds:
+      return t.has_reward_bounds;
+    case Capability::despot_upper_bound:
+      return t.despot_upper_bound.defined();
+    case Capability::particle_lower_bound:
+      return t.particle_lower_bound.defined();
+    case Capability::default_policy:
+      return t.default_policy_action.defined();
+    case Capability::state_policy:
+      return t.state_policy_action.defined();
+    default:
+      return true;
   }
 }
 int LuaModel::particle_lower_bound_action() const { return impl_->table.lower_bound_action; }

@@ -62,10 +62,10 @@ struct Factory4DofProfile {
 enum class StepOutcome { none, collision, invalid, goal };
 
 class Factory4Dof final : public Model,
-public GaussianObservation,
-public LeafHeuristic,
-public ObservationBounds,
-public DeterministicTransitions {
+                          public GaussianObservation,
+                          public LeafHeuristic,
+                          public ObservationBounds,
+                          public DeterministicTransitions {
  public:
   explicit Factory4Dof(const Factory4DofConfig& config = {});
   ~Factory4Dof() override;

@@ -21,15 +21,15 @@ struct LightDark1DConfig {
 };
 
 class LightDark1D final : public Model,
-public GaussianObservation,
-public LeafHeuristic,
-public ObservationBounds,
-public ConsistentStateSampler,
-public DeterministicTransitions,
-public RewardBounds,
-public DespotUpperBound,
-public ParticleLowerBound,
-public DefaultPolicy {
+                          public GaussianObservation,
+                          public LeafHeuristic,
+                          public ObservationBounds,
+                          public ConsistentStateSampler,
+                          public DeterministicTransitions,
+                          public RewardBounds,
+                          public DespotUpperBound,
+                          public ParticleLowerBound,
+                          public DefaultPolicy {
  public:
   static constexpr int kActions[5] = {-10, -1, 0, 1, 10};
   static constexpr int kDeclare = 2;  // the index of action 0

@@ -20,16 +20,16 @@
 namespace labecop {
 
 class Passage final : public Model,
-public GaussianObservation,
-public LeafHeuristic,
-public BeliefLeafFactory,
-public ObservationBounds,
-public DeterministicTransitions,
-public RewardBounds,
-public DespotUpperBound,
-public ParticleLowerBound,
-public DefaultPolicy,
-public StatePolicy {
+                      public GaussianObservation,
+                      public LeafHeuristic,
+                      public BeliefLeafFactory,
+                      public ObservationBounds,
+                      public DeterministicTransitions,
+                      public RewardBounds,
+                      public DespotUpperBound,
+                      public ParticleLowerBound,
+                      public DefaultPolicy,
+                      public StatePolicy {
  public:
   static constexpr int kForward = 0, kLeft = 1, kRight = 2, kScan = 3, kBackward = 4;
   static constexpr double kAlive = 0.0, kCollided = 1.0, kGoal = 2.0;

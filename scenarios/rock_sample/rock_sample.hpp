@@ -30,14 +30,14 @@ struct RockSampleConfig {
 // State: (x, y, rock mask, terminal). Bit i of the mask is 1 when rock i is
 // good. Observations are one number: BAD = 0, GOOD = 1, NONE = 2.
 class RockSample final : public Model,
-public LeafHeuristic,
-public RolloutPolicy,
-public ObservationBounds,
-public DeterministicTransitions,
-public RewardBounds,
-public DespotUpperBound,
-public ParticleLowerBound,
-public DefaultPolicy {
+                         public LeafHeuristic,
+                         public RolloutPolicy,
+                         public ObservationBounds,
+                         public DeterministicTransitions,
+                         public RewardBounds,
+                         public DespotUpperBound,
+                         public ParticleLowerBound,
+                         public DefaultPolicy {
  public:
   static constexpr int kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kSample = 4, kFirstCheck = 5;
   static constexpr double kBad = 0.0, kGood = 1.0, kNone = 2.0;

@@ -20,12 +20,12 @@ struct TagConfig {
 // State: (robot cell, opponent cell, terminal). Observation: one number, the
 // robot's cell index, or num_cells() when robot and opponent share a cell.
 class Tag final : public Model,
-public ObservationBounds,
-public RewardBounds,
-public DespotUpperBound,
-public ParticleLowerBound,
-public DefaultPolicy,
-public StatePolicy {
+                  public ObservationBounds,
+                  public RewardBounds,
+                  public DespotUpperBound,
+                  public ParticleLowerBound,
+                  public DefaultPolicy,
+                  public StatePolicy {
  public:
   static constexpr int kNorth = 0, kEast = 1, kSouth = 2, kWest = 3, kTag = 4;
 

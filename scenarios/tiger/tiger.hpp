@@ -18,11 +18,11 @@ struct TigerConfig {
 // Observation: one value, 0 = HEAR-LEFT, 1 = HEAR-RIGHT after LISTEN; after an
 // opening the fixed NONE value -1 (not informative, one tree branch).
 class Tiger final : public Model,
-public LeafHeuristic,
-public ObservationBounds,
-public RewardBounds,
-public DespotUpperBound,
-public ParticleLowerBound {
+                    public LeafHeuristic,
+                    public ObservationBounds,
+                    public RewardBounds,
+                    public DespotUpperBound,
+                    public ParticleLowerBound {
  public:
   enum Action { kListen = 0, kOpenLeft = 1, kOpenRight = 2 };
   static constexpr int kTigerLeft = 0, kTigerRight = 1;

@@ -505,8 +505,9 @@ static void test_failing_callbacks(void) {
   {
     const double impossible = 5000.0;
     CHECK_STATUS(lbc_planner_update(p, 1, &impossible, 1), LBC_EMODEL);
-    CHECK_MESSAGE("host model 'faulty': callback sample_consistent_states wrote past its buffer, "
-                  "more than the 100 asked for");
+    CHECK_MESSAGE(
+        "host model 'faulty': callback sample_consistent_states wrote past its buffer, "
+        "more than the 100 asked for");
   }
   f.too_many_consistent = 0;
 

@@ -106,8 +106,7 @@ typedef struct lbc_model_callbacks_v1 {
   int (*predict_gaussian_observation)(void* payload, const double* next_state, int action,
                                       double* mean, double* std, int* is_gaussian);
   int (*is_terminal)(void* payload, const double* state, int* terminal);
-  int (*heuristic)(void* payload, const double* state, int prev_action, int depth,
-                   double* value);
+  int (*heuristic)(void* payload, const double* state, int prev_action, int depth, double* value);
   int (*rollout_action)(void* payload, const double* state, struct lbc_rng* rng, int* action);
   int (*despot_upper_bound)(void* payload, const double* state, double* value);
   int (*particle_lower_bound)(void* payload, const double* state, double* value);

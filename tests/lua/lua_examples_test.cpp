@@ -169,7 +169,8 @@ TEST(LuaLightDark2D, MovesRewardsAndDeclaring) {
   EXPECT_EQ(model->find<LeafHeuristic>()->heuristic(goal, 0, 1), 100.0);
   EXPECT_EQ(model->find<LeafHeuristic>()->heuristic(done, 0, 1), 0.0);
   const double g5 = std::pow(0.95, 5);  // |3| + |2| - 0.5 -> 5 moves
-  EXPECT_NEAR(model->find<LeafHeuristic>()->heuristic(away, 0, 1), -(1 - g5) / 0.05 + 100 * g5, 1e-12);
+  EXPECT_NEAR(model->find<LeafHeuristic>()->heuristic(away, 0, 1), -(1 - g5) / 0.05 + 100 * g5,
+              1e-12);
 }
 
 // A model that exists only in Lua runs under every registered solver.

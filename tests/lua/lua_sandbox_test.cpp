@@ -705,8 +705,8 @@ TEST(LuaErrors, DespotHooks) {
                          ->create();
   const double states[3] = {1, 2, 7}, weights[3] = {0.5, 0.25, 0.25};
   EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(states, weights), 1);
-  EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(std::span<const double>(states, 2),
-                                         std::span<const double>(weights, 2)),
+  EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(
+                std::span<const double>(states, 2), std::span<const double>(weights, 2)),
             -1);
   EXPECT_EQ(probe->find<DefaultPolicy>()->default_policy_action(states, weights), 1);
 }

@@ -83,8 +83,8 @@ TEST(Tiger, ObservationLogDensities) {
   }
   EXPECT_TRUE(m.is_observation_informative(Tiger::kListen));
   EXPECT_FALSE(m.is_terminal({&left, 1}));
-  EXPECT_FALSE(m.has(Capability::leaf_heuristic));  // none is defined (docs/scenarios.md §Tiger.1): solvers use
-                                    // random rollouts
+  EXPECT_FALSE(m.has(Capability::leaf_heuristic));  // none is defined (docs/scenarios.md §Tiger.1):
+                                                    // solvers use random rollouts
 }
 
 TEST(Tiger, ExactOptimalValuesMatchTheSpecTable) {

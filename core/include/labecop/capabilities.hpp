@@ -132,9 +132,8 @@ class ConsistentStateSampler {
  public:
   static constexpr Capability kId = Capability::consistent_states;
   virtual ~ConsistentStateSampler() = default;
-  virtual std::size_t sample_consistent_states(int action, std::span<const double> o,
-                                               std::size_t n, Rng& rng,
-                                               std::span<double> out) const = 0;
+  virtual std::size_t sample_consistent_states(int action, std::span<const double> o, std::size_t n,
+                                               Rng& rng, std::span<double> out) const = 0;
 };
 
 // A fact, no function: s' depends on (s, a) only, so SIR re-proposing after
@@ -201,8 +200,8 @@ struct CapabilityList {
 };
 using AllCapabilities =
     CapabilityList<GaussianObservation, LeafHeuristic, RolloutPolicy, BeliefLeafFactory,
-               ObservationBounds, ConsistentStateSampler, DeterministicTransitions, RewardBounds,
-               DespotUpperBound, ParticleLowerBound, DefaultPolicy, StatePolicy>;
+                   ObservationBounds, ConsistentStateSampler, DeterministicTransitions,
+                   RewardBounds, DespotUpperBound, ParticleLowerBound, DefaultPolicy, StatePolicy>;
 static_assert(AllCapabilities::size == kCapabilityCount);
 
 // What a solver (or the filter, or the discretiser) asks of a model: every

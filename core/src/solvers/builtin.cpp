@@ -40,9 +40,9 @@ SolverInfo with_needs(SolverInfo info, CapabilityNeeds needs) {
 
 const std::vector<SolverInfo>& builtin_solvers() {
   static const std::vector<SolverInfo> all = {
-      with_needs(labecop_solver_info(),
-                 {{},
-                  joined({Capability::gaussian_observation, Capability::belief_leaf}, kLeafUses)}),
+      with_needs(
+          labecop_solver_info(),
+          {{}, joined({Capability::gaussian_observation, Capability::belief_leaf}, kLeafUses)}),
       with_needs(pomcpow_solver_info(), {{}, kLeafUses}),
       with_needs(pomcp_solver_info(), {{}, joined(kLeafUses, kDiscretiserNeeds.optional)}),
       with_needs(abt_solver_info(), {{}, joined(kLeafUses, kDiscretiserNeeds.optional)}),

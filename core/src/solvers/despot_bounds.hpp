@@ -30,7 +30,9 @@ class DespotBounds {
 
   double upper_bound(std::span<const double> s) const;
   double particle_lower_bound(std::span<const double> s) const;
-  int particle_lower_bound_action() const { return lower_ ? lower_->particle_lower_bound_action() : 0; }
+  int particle_lower_bound_action() const {
+    return lower_ ? lower_->particle_lower_bound_action() : 0;
+  }
   // One action for a particle set, or -1 when there is no default policy.
   int default_policy_action(std::span<const double> states, std::span<const double> weights) const;
 

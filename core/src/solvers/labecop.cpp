@@ -135,8 +135,7 @@ void LabecopPlanner::append_entry(Node& node, std::uint32_t state, std::uint16_t
   const std::size_t stride = 2 * obs_dim_ + 1;
   const std::size_t at = node.pred.size();
   node.pred.resize(at + stride, 0.0);
-  const bool ok = produced_by >= 0 && model_.is_observation_informative(produced_by) &&
-                  gaussian_ &&
+  const bool ok = produced_by >= 0 && model_.is_observation_informative(produced_by) && gaussian_ &&
                   gaussian_->predict_gaussian_observation(stored_state(state), produced_by,
                                                           pred_mean_scratch_, pred_std_scratch_);
   if (ok) {
