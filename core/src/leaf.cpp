@@ -5,7 +5,10 @@
 namespace labecop {
 
 LeafEstimator::LeafEstimator(const Model& model, int max_depth)
-    : model_(model), max_depth_(max_depth) {
+    : model_(model),
+      heuristic_(model.find<LeafHeuristic>()),
+      rollout_(model.find<RolloutPolicy>()),
+      max_depth_(max_depth) {
   s_.resize(static_cast<std::size_t>(model.state_dim()));
   s_next_.resize(s_.size());
   o_.resize(static_cast<std::size_t>(model.obs_dim()));
@@ -32,9 +35,10 @@ double LeafEstimator::rollout(std::span<const double> s, int depth, Rng& rng, Ch
 
 double LeafEstimator::operator()(std::span<const double> s, int a_prev, int depth, Rng& rng) {
   if (model_.is_terminal(s)) return 0.0;
-  if (model_.has_heuristic()) return model_.heuristic(s, a_prev, depth);
+  if (heuristic_) return heuristic_->heuristic(s, a_prev, depth);
   return rollout(
-      s, depth, rng, [&] { return model_.rollout_action(s_, rng); }, [](int) {});
+      s, depth, rng, [&] { return rollout_ ? rollout_->rollout_action(s_, rng) : -1; },
+      [](int) {});
 }
 
 double LeafEstimator::preferred_rollout(const HistoryPolicy& policy, std::span<const double> s,

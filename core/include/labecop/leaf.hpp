@@ -31,6 +31,8 @@ class LeafEstimator {
                  Observe observe);
 
   const Model& model_;
+  const LeafHeuristic* heuristic_;
+  const RolloutPolicy* rollout_;
   int max_depth_;
   std::vector<double> s_, s_next_, o_;
   std::vector<int> preferred_;

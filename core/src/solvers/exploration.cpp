@@ -22,8 +22,9 @@ ExplorationConstant::ExplorationConstant(const Model& model, double c, double c_
   }
   // One-step reward bounds: the big rewards of most models come once (a goal, a collision,
   // a door), so r_max - r_min, not the horizon's discounted sum, is the spread a return sees.
-  double r_min = 0.0, r_max = 0.0;
-  if (model.reward_bounds(r_min, r_max)) {
+  if (const auto* bounds = model.find<RewardBounds>()) {
+    double r_min = 0.0, r_max = 0.0;
+    bounds->reward_bounds(r_min, r_max);
     value_ = c_rel * (r_max - r_min);
     return;
   }

@@ -93,7 +93,9 @@ LabecopPlanner::LabecopPlanner(const Model& model, const LabecopOptions& options
       obs_dim_(static_cast<std::size_t>(model.obs_dim())),
       num_actions_(model.num_actions()) {
   if (options_.max_depth <= 0) options_.max_depth = default_max_depth(model.discount());
-  if (options_.belief_leaf) belief_leaf_ = model.make_belief_leaf();
+  gaussian_ = model.find<GaussianObservation>();
+  const auto* belief_leaves = model.find<BeliefLeafFactory>();
+  if (options_.belief_leaf && belief_leaves) belief_leaf_ = belief_leaves->make_belief_leaf();
   if (num_actions_ < 1 || num_actions_ >= kNoAction)
     throw Error(ErrorCode::unsupported, "labecop: the model must have 1..65534 actions");
   next_state_.resize(dim_);
@@ -202,9 +204,9 @@ void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
   const std::size_t at = node.pred.size();
   node.pred.resize(at + 2 * obs_dim_ + 1, 0.0);
   const int action = node.via_action;
-  const bool ok = model_.is_observation_informative(action) &&
-                  model_.predict_gaussian_observation(stored_state(state), action,
-                                                      pred_mean_scratch_, pred_std_scratch_);
+  const bool ok = model_.is_observation_informative(action) && gaussian_ &&
+                  gaussian_->predict_gaussian_observation(stored_state(state), action,
+                                                          pred_mean_scratch_, pred_std_scratch_);
   if (ok) {
     double log_norm = 0.0;
     for (std::size_t k = 0; k < obs_dim_; ++k) {

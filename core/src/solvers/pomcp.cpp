@@ -58,7 +58,8 @@ PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std:
       exploration_(model, options.c, options.c_rel, "pomcp") {
   if (num_actions_ < 1) throw Error(ErrorCode::invalid, "pomcp: the model has no actions");
   if (options.preferred_actions) {
-    policy_ = model.history_policy();
+    if (const auto* preferred = model.find<PreferredActions>())
+      policy_ = preferred->history_policy();
     if (!policy_)
       throw Error(ErrorCode::config,
                   "pomcp: preferred_actions = true needs a model with a history policy; '" +

@@ -143,6 +143,7 @@ class LabecopPlanner final : public Planner {
   Rng rng_;
   LeafEstimator leaf_;
   std::unique_ptr<BeliefLeaf> belief_leaf_;
+  const GaussianObservation* gaussian_ = nullptr;
   std::size_t dim_, obs_dim_;
   int num_actions_;
   PlanStats stats_;

@@ -27,7 +27,7 @@ namespace {
 //   V* = -K + γ·R·(2Φ(1/(2σ)) - 1),
 // since the guess is right when the noise is below 1/(2σ) standard deviations; sensing twice
 // is worth -K(1 + γ). With R = 1000, K = 100, σ = 0.5, γ = 0.95: V* = 548.5.
-class SenseThenGuess final : public Model {
+class SenseThenGuess final : public Model, public RewardBounds {
  public:
   static constexpr double kReward = 1000.0, kCost = 100.0, kSigma = 0.5, kDiscount = 0.95;
   static constexpr int kSense = 2;
@@ -72,10 +72,14 @@ class SenseThenGuess final : public Model {
   }
   bool is_observation_informative(int a) const override { return a == kSense; }
   bool is_terminal(std::span<const double> s) const override { return s[1] != 0.0; }
-  bool reward_bounds(double& r_min, double& r_max) const override {
+  void reward_bounds(double& r_min, double& r_max) const override {
     r_min = -kReward;
     r_max = kReward;
-    return declares_bounds_;
+  }
+
+ protected:
+  bool offers(Capability c) const override {
+    return c != Capability::reward_bounds || declares_bounds_;
   }
 
  private:
