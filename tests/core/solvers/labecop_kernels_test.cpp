@@ -22,7 +22,14 @@ struct IsaGuard {
   ~IsaGuard() { kernels::set_isa(saved); }
 };
 
-bool have_avx2() { return kernels::set_isa(kernels::Isa::avx2) == kernels::Isa::avx2; }
+// The AVX2 path is taken exactly when the CPU has AVX2. On a CPU without it,
+// "avx2" falls back to the SSE2 path, so the comparisons below still check that
+// the path in use is deterministic.
+void expect_avx2_dispatch_matches_the_cpu() {
+  const bool cpu_has_avx2 = __builtin_cpu_supports("avx2") != 0;
+  EXPECT_EQ(kernels::set_isa(kernels::Isa::avx2),
+            cpu_has_avx2 ? kernels::Isa::avx2 : kernels::Isa::portable);
+}
 
 std::int64_t ulps(double a, double b) {
   return std::abs(std::bit_cast<std::int64_t>(a) - std::bit_cast<std::int64_t>(b));
@@ -63,7 +70,7 @@ TEST(LabecopKernels, ExpIsWithinTwoUlpsAndZeroBelowTheFloor) {
 
 TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
   IsaGuard guard;
-  if (!have_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  expect_avx2_dispatch_matches_the_cpu();
   Rng rng(3);
   const std::size_t n = 1003;  // not a multiple of the vector width
   std::vector<double> parent_logw(n), pred(3 * n), count(n), value(n);
@@ -108,7 +115,7 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
 
 TEST(LabecopKernels, PlanningIsBitIdenticalOnBothPaths) {
   IsaGuard guard;
-  if (!have_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
+  expect_avx2_dispatch_matches_the_cpu();
   LightDark1D m;
   Rng brng(4);
   const ParticleBelief belief = SirFilter(m, {300, 10.0}).initial_belief(brng);
