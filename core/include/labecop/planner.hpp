@@ -46,6 +46,7 @@ struct PlanStats {
   int action = -1;
   std::int64_t episodes = 0;          // iterations of the outer search loop
   std::int64_t terminal_samples = 0;  // root samples that were already terminal
+  std::int64_t reused_episodes = 0;   // stored episodes carried over from the previous step
   double plan_time_s = 0.0;
   int max_depth_reached = 0;        // deepest belief depth (root = 1)
   bool fallback_action = false;     // no episode informed the choice

@@ -33,6 +33,7 @@ Json step_record(const Model& model, const RunRecord& record, std::size_t t) {
   j["terminal"] = st.terminal;
   j["next_state"] = number_array(st.next_state);
   j["episodes"] = st.plan.episodes;
+  j["reused_episodes"] = st.plan.reused_episodes;
   j["plan_time_s"] = json_number(st.plan.plan_time_s);
   j["depth"] = st.plan.max_depth_reached;
   j["root_q"] = number_array(st.plan.root_q);

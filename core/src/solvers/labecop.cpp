@@ -123,7 +123,12 @@ void LabecopPlanner::clear() {
 std::int32_t LabecopPlanner::new_node(std::uint32_t depth, std::int32_t parent_node,
                                       int via_action) {
   if (num_nodes_ == nodes_.size()) nodes_.emplace_back();
-  Node& n = nodes_[num_nodes_];
+  init_node(nodes_[num_nodes_], depth, parent_node, via_action);
+  return static_cast<std::int32_t>(num_nodes_++);
+}
+
+void LabecopPlanner::init_node(Node& n, std::uint32_t depth, std::int32_t parent_node,
+                               int via_action) const {
   n.depth = depth;
   n.parent_node = parent_node;
   n.via_action = via_action;
@@ -137,7 +142,6 @@ std::int32_t LabecopPlanner::new_node(std::uint32_t depth, std::int32_t parent_n
   n.pred_ok.clear();
   n.all_pred_ok = true;
   n.table.clear();
-  return static_cast<std::int32_t>(num_nodes_++);
 }
 
 std::uint32_t LabecopPlanner::store_state(std::span<const double> s) {
@@ -239,19 +243,24 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   if (belief.empty()) throw Error(ErrorCode::invalid, "labecop: empty belief");
   if (belief.state_dim() != model_.state_dim())
     throw Error(ErrorCode::invalid, "labecop: belief and model state sizes differ");
-  clear();
   exploration_.start_search();
   root_ = &belief;
-  // Root weights w0 relative to the heaviest particle, so Σ w0 cannot overflow.
-  const auto lw = belief.log_weights();
-  const double top = *std::max_element(lw.begin(), lw.end());
-  root_log_w0_.resize(lw.size());
-  root_states_.clear();
-  for (std::size_t i = 0; i < lw.size(); ++i) {
-    root_log_w0_[i] = lw[i] - top;
-    const auto s = belief.state(i);
-    root_states_.insert(root_states_.end(), s.begin(), s.end());
+  // With reuse, update() has already set up the store and root weights for this belief.
+  const bool reused = take_reused(belief, steps_left);
+  if (!reused) {
+    clear();
+    // Root weights w0 relative to the heaviest particle, so Σ w0 cannot overflow.
+    const auto lw = belief.log_weights();
+    const double top = *std::max_element(lw.begin(), lw.end());
+    root_log_w0_.resize(lw.size());
+    root_states_.clear();
+    for (std::size_t i = 0; i < lw.size(); ++i) {
+      root_log_w0_[i] = lw[i] - top;
+      const auto s = belief.state(i);
+      root_states_.insert(root_states_.end(), s.begin(), s.end());
+    }
   }
+  store_is_search_ = true;
 
   steps_left_ = std::max(1, steps_left);
   depth_limit_ = std::min(options_.max_depth, steps_left_);
@@ -265,6 +274,7 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   if (belief_leaf_) belief_leaf_->prepare(belief);
 
   stats_ = PlanStats{};
+  stats_.reused_episodes = reused ? static_cast<std::int64_t>(root_entries_) : 0;
   stats_.root_q.assign(static_cast<std::size_t>(num_actions_), std::nan(""));
   stats_.root_weight.assign(static_cast<std::size_t>(num_actions_), 0.0);
 }
@@ -577,7 +587,14 @@ const ParamBinder<LabecopOptions>& labecop_params() {
           .real(&LabecopOptions::c_rel, "c_rel", kRelativeExplorationDoc, 0.0)
           .boolean(&LabecopOptions::merge_histories, "merge_histories",
                    "one class for the episodes with identical histories (exact up to rounding; "
-                   "false: one entry per episode)");
+                   "false: one entry per episode)")
+          .boolean(&LabecopOptions::reuse_episodes, "reuse_episodes",
+                   "keep the episodes of the executed action across a real step, re-weighted by "
+                   "the real observation (an extension, not in the paper)")
+          .real(&LabecopOptions::min_reuse_ess, "min_reuse_ess",
+                "with reuse_episodes: keep nothing when the kept episodes' effective sample "
+                "size is below this",
+                0.0);
   return binder;
 }
 

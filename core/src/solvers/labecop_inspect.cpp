@@ -1,7 +1,9 @@
 // LABECOP's introspection for tests and tools: the store's invariants, the
 // entries and statistics of the belief after a given prefix, and one stored
 // episode (docs/labecop.md). Nothing here runs while planning.
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <set>
@@ -57,6 +59,42 @@ std::string LabecopPlanner::check_invariants() const {
   if (from_root != static_cast<double>(episode_log_w0_.size()) ||
       ended != static_cast<double>(episode_log_w0_.size()))
     return "the root's children do not hold every episode once";
+  return check_root_weights();
+}
+
+std::string LabecopPlanner::check_root_weights() const {
+  // The incremental root aggregates against the store, with w0 per root class (unequal once
+  // episodes are reused, docs/solvers.md §LABECOP.8).
+  const auto close = [](double x, double y) {
+    return std::abs(x - y) <= 1e-9 * std::max({1.0, std::abs(x), std::abs(y)});
+  };
+  if (root_entries_ != episode_log_w0_.size()) return "root entries are not the episode count";
+  double wtot = 0.0;
+  for (std::size_t e = 0; e < episode_end_.size(); ++e) {
+    std::size_t u = episode_end_[e].node;
+    std::uint32_t k = episode_end_[e].cls;
+    for (; u != 0; u = static_cast<std::size_t>(nodes_[u].parent_node)) k = nodes_[u].parent[k];
+    if (k >= root_log_w0_.size() || episode_log_w0_[e] != root_log_w0_[k])
+      return "episode " + std::to_string(e) + ": w0 is not its root class's";
+    wtot += std::exp(episode_log_w0_[e]);
+  }
+  if (!close(wtot, root_wtot_)) return "W(b) at the root is not the sum of the episodes' w0";
+  for (std::size_t a = 0; a < root_wsum_.size(); ++a) {
+    double wsum = 0.0, ssum = 0.0, count = 0.0;
+    if (nodes_[0].child[a] >= 0) {
+      const Node& c = nodes_[static_cast<std::size_t>(nodes_[0].child[a])];
+      for (std::size_t j = 0; j < c.parent.size(); ++j) {
+        const double w0 = std::exp(root_log_w0_[c.parent[j]]);
+        wsum += w0 * c.count[j];
+        ssum += w0 * c.parent_value[j];
+        count += c.count[j];
+      }
+    }
+    const std::string where = "root action " + std::to_string(a);
+    if (count != static_cast<double>(root_count_[a])) return where + ": entry count";
+    if (!close(wsum, root_wsum_[a]) || !close(ssum, root_ssum_[a]))
+      return where + ": W(b, a) or the sum of w0·V is not the store's";
+  }
   return {};
 }
 

@@ -37,6 +37,9 @@ struct LabecopOptions {
   double c_rel = ExplorationConstant::kDefaultRelative;
   // One class per set of episodes with identical histories (docs/labecop.md §Classes).
   bool merge_histories = true;
+  // Keep the episodes of the executed action across a real step (docs/solvers.md §LABECOP.8).
+  bool reuse_episodes = false;
+  double min_reuse_ess = 10.0;  // below this effective sample size nothing is kept
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -74,7 +77,13 @@ class LabecopPlanner final : public Planner {
   LabecopPlanner(const Model& model, const LabecopOptions& options, std::uint64_t seed);
 
   int plan(const ParticleBelief& belief, const Budget& budget, int steps_left) override;
-  void reset() override { clear(); }
+  // Episode reuse (docs/solvers.md §LABECOP.8, labecop_reuse.cpp): with reuse_episodes, keeps
+  // the episodes under root.child[action], re-weighted by o, for the plan() on `updated`.
+  void update(int action, std::span<const double> o, const ParticleBelief& updated) override;
+  void reset() override {
+    clear();
+    store_is_search_ = reuse_ready_ = false;
+  }
   const PlanStats& last_stats() const override { return stats_; }
 
   // ---- introspection for tests and diagnostics ---------------------------
@@ -102,6 +111,9 @@ class LabecopPlanner final : public Planner {
   // Entries re-weighted by log Z so far (the hot loop's work), for benchmarks.
   std::uint64_t reweighted_entries() const { return reweighted_; }
   double root_weight(int action) const { return root_wsum_[static_cast<std::size_t>(action)]; }
+  // What the last update() kept: episodes, and their effective sample size before the cut.
+  std::size_t reused_episodes() const { return reuse_ready_ ? root_entries_ : 0; }
+  double reuse_ess() const { return reuse_ess_; }
 
  private:
   // A trie node (docs/labecop.md §Classes). Its entries are grouped into classes:
@@ -144,7 +156,9 @@ class LabecopPlanner final : public Planner {
   static constexpr std::size_t kNoNode = static_cast<std::size_t>(-1);
 
   void clear();
+  std::string check_root_weights() const;  // part of check_invariants()
   std::int32_t new_node(std::uint32_t depth, std::int32_t parent_node, int via_action);
+  void init_node(Node& n, std::uint32_t depth, std::int32_t parent_node, int via_action) const;
   void compute_stats(const Node& node, DepthScratch& at);
   // The belief at the node `to` below `from_logw` (the log-weights of the parent's
   // classes) after `action` and observation o; negligible classes set to -inf.
@@ -173,6 +187,12 @@ class LabecopPlanner final : public Planner {
   std::uint32_t store_state(std::span<const double> s);
   void cache_prediction(Node& node, std::uint32_t state);
   double class_log_density(const Node& node, std::size_t cls, std::span<const double> o) const;
+  // Episode reuse (labecop_reuse.cpp). take_reused() is begin()'s check that `belief` is the
+  // one update() prepared the store for; it feeds the kept root returns to the exploration.
+  bool take_reused(const ParticleBelief& belief, int steps_left);
+  double reuse_log_weights(const Node& v, int action, std::span<const double> o);
+  void rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale);
+  void rehash(Node& node);
   std::span<const double> stored_state(std::uint32_t id) const {
     return {arena_.data() + static_cast<std::size_t>(id) * dim_, dim_};
   }
@@ -215,6 +235,20 @@ class LabecopPlanner final : public Planner {
   std::vector<int> ties_;
   std::vector<double> next_state_, obs_;
   std::uint64_t reweighted_ = 0;
+
+  // Episode reuse state (labecop_reuse.cpp).
+  bool store_is_search_ = false;  // the store is the search of the last begin()
+  bool reuse_ready_ = false;      // update() prepared the store for the next begin()
+  std::uint64_t reuse_fingerprint_ = 0;
+  int reuse_steps_left_ = 0;
+  double reuse_ess_ = 0.0;
+  std::vector<double> reuse_logw_;        // per class of root.child[a*]
+  std::vector<std::uint32_t> class_map_;  // class of root.child[a*] -> new root class
+  std::vector<std::int32_t> node_map_;    // old node -> new node, -1 if dropped
+  std::vector<std::int32_t> node_order_;  // old nodes kept, in their new order
+  std::vector<Node> spare_nodes_;
+  std::vector<double> spare_arena_, spare_log_w0_;
+  std::vector<EpisodeEnd> spare_end_;
 };
 
 SolverInfo labecop_solver_info();
