@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "labecop/config.hpp"
+#include "labecop/error.hpp"
 #include "labecop/experiment.hpp"
 #include "labecop/scenarios.hpp"
 #include "labecop/simulator.hpp"
@@ -157,7 +158,8 @@ TEST(LabecopReuse, WeightedBeliefGetsTheMeanFreshWeight) {
   const ParticleBelief base = sample_belief(m, 30, 8);
   double mean_w0 = 0.0;
   for (std::size_t i = 0; i < base.size(); ++i) {
-    const double lw = -0.1 * static_cast<double>(i % 7) + 3.0;  // heaviest: 3
+    // A function of the state (the sample has repeated states); the heaviest is 3 here.
+    const double lw = 3.0 - 0.05 * std::abs(base.state(i)[0] - base.state(0)[0]);
     b2.push_back(base.state(i), lw);
     mean_w0 += std::exp(lw - 3.0) / static_cast<double>(base.size());
   }
@@ -175,7 +177,9 @@ TEST(LabecopReuse, WeightedBeliefGetsTheMeanFreshWeight) {
   for (std::size_t e = x.episode.size(); e < all.size(); ++e) {
     p.stored_episode(static_cast<std::uint32_t>(e), states, actions);
     for (std::size_t i = 0; i < b2.size(); ++i)
-      if (b2.state(i)[0] == states[0]) EXPECT_EQ(all[e].second, b2.log_weight(i) - 3.0) << e;
+      if (b2.state(i)[0] == states[0]) {
+        EXPECT_EQ(all[e].second, b2.log_weight(i) - 3.0) << e;
+      }
   }
 }
 
@@ -249,15 +253,16 @@ TEST(LabecopReuse, KeptEpisodesFitTheNextDepthLimit) {
   std::vector<int> actions;
   for (int steps_left = 4; steps_left >= 2; --steps_left) {
     p.plan(b, {0.0, 300}, steps_left);
-    if (steps_left < 4) EXPECT_GT(p.last_stats().reused_episodes, 0) << steps_left;
+    if (steps_left < 4) {
+      EXPECT_GT(p.last_stats().reused_episodes, 0) << steps_left;
+    }
     for (std::uint32_t e = 0; e < p.num_episodes(); ++e) {
       p.stored_episode(e, states, actions);
       EXPECT_LE(actions.size(), static_cast<std::size_t>(steps_left)) << e;
     }
     ASSERT_TRUE(p.check_invariants().empty()) << p.check_invariants();
-    // A non-informative action keeps every weight: the ESS is the kept count.
-    p.update(LightDark1D::kDeclare, std::vector<double>{0.0}, b);
-    if (p.reused_episodes() > 0) EXPECT_DOUBLE_EQ(p.reuse_ess(), p.reused_episodes());
+    p.update(most_tried(m, p), std::vector<double>{5.0}, b);
+    EXPECT_GT(p.reused_episodes(), 0u) << steps_left;
   }
 }
 
