@@ -243,23 +243,22 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
   if (belief.empty()) throw Error(ErrorCode::invalid, "labecop: empty belief");
   if (belief.state_dim() != model_.state_dim())
     throw Error(ErrorCode::invalid, "labecop: belief and model state sizes differ");
+  // With reuse, update() has set up the store for this belief: keep it.
+  const bool reused = take_reused(belief, steps_left);
+  if (!reused) clear();
   exploration_.start_search();
   root_ = &belief;
-  // With reuse, update() has already set up the store and root weights for this belief.
-  const bool reused = take_reused(belief, steps_left);
-  if (!reused) {
-    clear();
-    // Root weights w0 relative to the heaviest particle, so Σ w0 cannot overflow.
-    const auto lw = belief.log_weights();
-    const double top = *std::max_element(lw.begin(), lw.end());
-    root_log_w0_.resize(lw.size());
-    root_states_.clear();
-    for (std::size_t i = 0; i < lw.size(); ++i) {
-      root_log_w0_[i] = lw[i] - top;
-      const auto s = belief.state(i);
-      root_states_.insert(root_states_.end(), s.begin(), s.end());
-    }
+  // Root weights w0 relative to the heaviest particle, so Σ w0 cannot overflow.
+  const auto lw = belief.log_weights();
+  const double top = *std::max_element(lw.begin(), lw.end());
+  root_log_w0_.resize(lw.size());
+  root_states_.clear();
+  for (std::size_t i = 0; i < lw.size(); ++i) {
+    root_log_w0_[i] = lw[i] - top;
+    const auto s = belief.state(i);
+    root_states_.insert(root_states_.end(), s.begin(), s.end());
   }
+  if (reused) append_reused_roots();
   store_is_search_ = true;
 
   steps_left_ = std::max(1, steps_left);

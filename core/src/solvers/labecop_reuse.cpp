@@ -108,14 +108,18 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
     const auto s = updated.state(i);
     root_states_.insert(root_states_.end(), s.begin(), s.end());
   }
+  reused_root_log_w0_.clear();
+  reused_root_states_.clear();
   class_map_.assign(vn.parent.size(), 0);
   for (std::size_t k = 0; k < vn.parent.size(); ++k) {
     if (reuse_logw_[k] == kNegInf) continue;
-    class_map_[k] = static_cast<std::uint32_t>(root_log_w0_.size());
-    root_log_w0_.push_back(reuse_logw_[k] + log_scale);
+    class_map_[k] = static_cast<std::uint32_t>(particles + reused_root_log_w0_.size());
+    reused_root_log_w0_.push_back(reuse_logw_[k] + log_scale);
     const auto s = stored_state(vn.state[k]);
-    root_states_.insert(root_states_.end(), s.begin(), s.end());
+    reused_root_states_.insert(reused_root_states_.end(), s.begin(), s.end());
   }
+  root_log_w0_.insert(root_log_w0_.end(), reused_root_log_w0_.begin(), reused_root_log_w0_.end());
+  root_states_.insert(root_states_.end(), reused_root_states_.begin(), reused_root_states_.end());
 
   // Breadth-first order of v's subtree without v: node_order_[i] becomes node i + 1.
   node_map_.assign(num_nodes_, -1);
@@ -211,9 +215,14 @@ bool LabecopPlanner::take_reused(const ParticleBelief& belief, int steps_left) {
   if (!reuse_ready_) return false;
   reuse_ready_ = false;
   // Only the belief and step update() prepared for: else the store belongs to another search.
-  if (std::max(1, steps_left) != reuse_steps_left_ || belief.size() > root_log_w0_.size() ||
-      belief.state_dim() != model_.state_dim() || belief_fingerprint(belief) != reuse_fingerprint_)
-    return false;
+  return std::max(1, steps_left) == reuse_steps_left_ &&
+         belief.size() + reused_root_log_w0_.size() == root_log_w0_.size() &&
+         belief.state_dim() == model_.state_dim() && belief_fingerprint(belief) == reuse_fingerprint_;
+}
+
+void LabecopPlanner::append_reused_roots() {
+  root_log_w0_.insert(root_log_w0_.end(), reused_root_log_w0_.begin(), reused_root_log_w0_.end());
+  root_states_.insert(root_states_.end(), reused_root_states_.begin(), reused_root_states_.end());
   // The relative c's spread of returns: the kept episodes' root returns, one mean per class.
   for (const std::int32_t c : nodes_[0].child) {
     if (c < 0) continue;
@@ -221,7 +230,6 @@ bool LabecopPlanner::take_reused(const ParticleBelief& belief, int steps_left) {
     for (std::size_t j = 0; j < n.parent.size(); ++j)
       exploration_.observe_return(n.parent_value[j] / n.count[j]);
   }
-  return true;
 }
 
 }  // namespace labecop

@@ -188,8 +188,10 @@ class LabecopPlanner final : public Planner {
   void cache_prediction(Node& node, std::uint32_t state);
   double class_log_density(const Node& node, std::size_t cls, std::span<const double> o) const;
   // Episode reuse (labecop_reuse.cpp). take_reused() is begin()'s check that `belief` is the
-  // one update() prepared the store for; it feeds the kept root returns to the exploration.
+  // one update() prepared the store for; append_reused_roots() then adds the kept root classes
+  // after the belief's particles and feeds their returns to the exploration constant.
   bool take_reused(const ParticleBelief& belief, int steps_left);
+  void append_reused_roots();
   double reuse_log_weights(const Node& v, int action, std::span<const double> o);
   void rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale);
   void rehash(Node& node);
@@ -248,6 +250,7 @@ class LabecopPlanner final : public Planner {
   std::vector<std::int32_t> node_order_;  // old nodes kept, in their new order
   std::vector<Node> spare_nodes_;
   std::vector<double> spare_arena_, spare_log_w0_;
+  std::vector<double> reused_root_log_w0_, reused_root_states_;  // the kept root classes
   std::vector<EpisodeEnd> spare_end_;
 };
 
