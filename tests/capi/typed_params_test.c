@@ -38,14 +38,17 @@ static void test_labecop_parameters(void) {
                                 "max_extracted",
                                 "belief_leaf",
                                 "c_rel",
-                                "merge_histories"};
+                                "merge_histories",
+                                "reuse_episodes",
+                                "min_reuse_ess"};
   static const int types[] = {
       LBC_PARAM_REAL, LBC_PARAM_INTEGER, LBC_PARAM_STRING,  LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,
-      LBC_PARAM_REAL, LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,    LBC_PARAM_BOOLEAN};
+      LBC_PARAM_REAL, LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,    LBC_PARAM_BOOLEAN,
+      LBC_PARAM_BOOLEAN, LBC_PARAM_REAL};
   static const char* defaults[] = {
-      "-1.0", "0", "\"bellman_max\"", "true", "\"max_q\"", "inf", "0", "true", "0.5", "true"};
-  CHECK(e.num_params == 10);
-  for (size_t i = 0; i < 10 && i < e.num_params; ++i) {
+      "-1.0", "0", "\"bellman_max\"", "true", "\"max_q\"", "inf", "0", "true", "0.5", "true", "false", "10.0"};
+  CHECK(e.num_params == 12);
+  for (size_t i = 0; i < 12 && i < e.num_params; ++i) {
     const lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", i);
     printf("  %-22s type %d default %s\n", p.name, p.type, p.default_text);
     CHECK(strcmp(p.name, names[i]) == 0);
@@ -113,8 +116,8 @@ static void test_registry_errors(void) {
   CHECK_FAILS_WITH(lbc_registry_find(LBC_REGISTRY_SOLVERS, "labecopp", &n), LBC_ENOTFOUND,
                    "unknown solver 'labecopp'; did you mean 'labecop'? (valid solvers: labecop, "
                    "pomcpow, pomcp, abt, despot)");
-  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 10, &p), LBC_EINVAL,
-                   "lbc_registry_get_param: parameter index 10 >= the 10 parameters of 'labecop'");
+  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 12, &p), LBC_EINVAL,
+                   "lbc_registry_get_param: parameter index 12 >= the 12 parameters of 'labecop'");
   CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 5, 0, &p), LBC_EINVAL,
                    "lbc_registry_get_param: entry index 5 >= 5 entries of kind 1");
 }
