@@ -41,16 +41,22 @@ double LeafEstimator::operator()(std::span<const double> s, int a_prev, int dept
       [](int) {});
 }
 
-double LeafEstimator::preferred_rollout(const HistoryPolicy& policy, std::span<const double> s,
-                                        std::span<double> summary, int depth, Rng& rng) {
+double LeafEstimator::history_rollout(const HistoryPolicy& policy, bool preferred, bool legal,
+                                      std::span<const double> s, std::span<double> summary,
+                                      int depth, Rng& rng) {
   if (model_.is_terminal(s)) return 0.0;
   preferred_.resize(static_cast<std::size_t>(model_.num_actions()));
+  const auto draw = [&](int n) {
+    return preferred_[static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(n)))];
+  };
   return rollout(
       s, depth, rng,
       [&] {
-        const int n = policy.preferred_actions(summary, preferred_);
-        if (n <= 0) return -1;
-        return preferred_[static_cast<std::size_t>(rng.below(static_cast<std::uint64_t>(n)))];
+        if (preferred)
+          if (const int n = policy.preferred_actions(summary, preferred_); n > 0) return draw(n);
+        if (legal)
+          if (const int n = policy.legal_actions(summary, preferred_); n > 0) return draw(n);
+        return -1;
       },
       [&](int a) { policy.extend(summary, a, o_); });
 }

@@ -110,4 +110,21 @@ int RockSamplePreferredActions::preferred_actions(std::span<const double> summar
   return n;
 }
 
+int RockSamplePreferredActions::legal_actions(std::span<const double> summary,
+                                              std::span<int> out) const {
+  const int x = static_cast<int>(summary[0]), y = static_cast<int>(summary[1]);
+  int n = 0;
+  const auto add = [&](int a) { out[static_cast<std::size_t>(n++)] = a; };
+  if (y + 1 < size_) add(RockSample::kNorth);
+  add(RockSample::kEast);
+  if (y > 0) add(RockSample::kSouth);
+  if (x > 0) add(RockSample::kWest);
+  const int here = rock_at(x, y);
+  if (here >= 0 && !rock_entry(summary, static_cast<std::size_t>(here)).collected)
+    add(RockSample::kSample);
+  for (std::size_t i = 0; i < rocks_.size(); ++i)
+    if (!rock_entry(summary, i).collected) add(RockSample::kFirstCheck + static_cast<int>(i));
+  return n;
+}
+
 }  // namespace labecop

@@ -24,6 +24,10 @@ class RockSamplePreferredActions final : public HistoryPolicy {
   void start(std::span<double> summary) const override;
   void extend(std::span<double> summary, int action, std::span<const double> o) const override;
   int preferred_actions(std::span<const double> summary, std::span<int> out) const override;
+  // The paper's code's legal actions: N, S, W when they stay on the grid,
+  // EAST always (it exits from the east edge), SAMPLE on an unsampled rock,
+  // CHECK of every unsampled rock.
+  int legal_actions(std::span<const double> summary, std::span<int> out) const override;
 
  private:
   int rock_at(int x, int y) const;

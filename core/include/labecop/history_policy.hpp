@@ -24,6 +24,12 @@ class HistoryPolicy {
   // Writes the preferred actions after this history into `out` (room for
   // num_actions() entries) and returns how many; 0 means "no preference".
   virtual int preferred_actions(std::span<const double> summary, std::span<int> out) const = 0;
+  // Writes the actions worth trying at all after this history (e.g. no move
+  // into a wall) into `out` and returns how many; 0, the default, means "every
+  // action" (docs/solvers.md §POMCP.5).
+  virtual int legal_actions(std::span<const double> /*summary*/, std::span<int> /*out*/) const {
+    return 0;
+  }
 };
 
 }  // namespace labecop

@@ -17,12 +17,15 @@ class LeafEstimator {
  public:
   LeafEstimator(const Model& model, int max_depth);
   double operator()(std::span<const double> s, int a_prev, int depth, Rng& rng);
-  // A rollout of the same length whose actions are drawn uniformly from the
-  // policy's preferred actions (from all actions when it prefers none), for
-  // POMCP's preferred actions (docs/solvers.md §POMCP.5). `summary` is the
-  // history so far; it is extended along the rollout.
-  double preferred_rollout(const HistoryPolicy& policy, std::span<const double> s,
-                           std::span<double> summary, int depth, Rng& rng);
+  // A rollout of the same length whose every action is drawn uniformly from
+  // the policy's preferred actions (when `preferred`), else from its legal
+  // actions (when `legal`), else from all actions: the paper's code's SMART
+  // and LEGAL rollouts for POMCP's domain knowledge (docs/solvers.md
+  // §POMCP.5). `summary` is the history so far; it is extended along the
+  // rollout.
+  double history_rollout(const HistoryPolicy& policy, bool preferred, bool legal,
+                         std::span<const double> s, std::span<double> summary, int depth,
+                         Rng& rng);
   void set_max_depth(int max_depth) { max_depth_ = max_depth; }
 
  private:

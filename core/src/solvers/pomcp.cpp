@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "labecop/error.hpp"
 #include "solver_info.hpp"
@@ -57,13 +58,15 @@ PomcpPlanner::PomcpPlanner(const Model& model, const PomcpOptions& options, std:
       leaf_(model, max_depth_),
       exploration_(model, options.c, options.c_rel, "pomcp") {
   if (num_actions_ < 1) throw Error(ErrorCode::invalid, "pomcp: the model has no actions");
-  if (options.preferred_actions) {
+  if (options.preferred_actions || options.legal_actions) {
     if (const auto* preferred = model.find<PreferredActions>())
       policy_ = preferred->history_policy();
     if (!policy_)
       throw Error(ErrorCode::config,
-                  "pomcp: preferred_actions = true needs a model with a history policy; '" +
-                      model.name() + "' has none (rock_sample and tag have one)");
+                  std::string("pomcp: ") +
+                      (options.preferred_actions ? "preferred_actions" : "legal_actions") +
+                      " = true needs a model with a history policy; '" + model.name() +
+                      "' has none (rock_sample and tag have one)");
     real_summary_.resize(static_cast<std::size_t>(policy_->summary_size()));
     summary_.resize(real_summary_.size());
     preferred_.resize(static_cast<std::size_t>(num_actions_));
@@ -83,7 +86,22 @@ void PomcpPlanner::reset() {
 
 void PomcpPlanner::expand(int node, std::span<const double> summary) {
   tree_.add_block(node);
+  set_prior(node, summary);
+}
+
+void PomcpPlanner::set_prior(int node, std::span<const double> summary) {
   if (!policy_) return;
+  if (options_.legal_actions) {
+    // Silver & Veness's code gives an illegal action the value −inf, so that
+    // it is never chosen; select_action skips it, and its N(ha) stays 0.
+    if (const int n = policy_->legal_actions(summary, preferred_); n > 0) {
+      for (int a = 0; a < num_actions_; ++a)
+        tree_.action_value[tree_.slot(node, a)] = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n; ++i)
+        tree_.action_value[tree_.slot(node, preferred_[static_cast<std::size_t>(i)])] = 0.0;
+    }
+  }
+  if (!options_.preferred_actions) return;
   // Silver & Veness's tree prior: the preferred actions of a new node start
   // as if already visited preferred_count times with mean preferred_value.
   const int n = policy_->preferred_actions(summary, preferred_);
@@ -97,7 +115,9 @@ void PomcpPlanner::expand(int node, std::span<const double> summary) {
 double PomcpPlanner::leaf_value(std::span<const double> s, int a_prev, int depth) {
   // Past the run's last step the run really ends: 0 (docs/solvers.md §Shared.3, decision J1).
   if (depth > steps_left_) return 0.0;
-  if (policy_) return leaf_.preferred_rollout(*policy_, s, summary_, depth, rng_);
+  if (policy_)
+    return leaf_.history_rollout(*policy_, options_.preferred_actions, options_.legal_actions, s,
+                                 summary_, depth, rng_);
   return leaf_(s, a_prev, depth, rng_);
 }
 
@@ -110,6 +130,7 @@ int PomcpPlanner::select_action(int node) {
   tree_search::RandomArgmax best;
   for (int a = 0; a < num_actions_; ++a) {
     const std::size_t ha = tree_.slot(node, a);
+    if (tree_.action_value[ha] == -std::numeric_limits<double>::infinity()) continue;  // illegal
     best.offer(a,
                tree_search::ucb1(tree_.action_value[ha], tree_.action_visits[ha], log_total,
                                  exploration_.value()),
@@ -214,7 +235,12 @@ void PomcpPlanner::update(int action, std::span<const double> o, const ParticleB
     have_root_ = false;
     return;
   }
-  keep_subtree(branches.child(index));
+  const int child = branches.child(index);
+  const bool searched = tree_.block[static_cast<std::size_t>(child)] >= 0;
+  keep_subtree(child);
+  // A child never searched from gets a bare block as the new root: give it
+  // the prior it would have had as a new node.
+  if (!searched) set_prior(0, real_summary_);
 }
 
 void PomcpPlanner::keep_subtree(int new_root) {
@@ -245,7 +271,11 @@ const ParamBinder<PomcpOptions>& pomcp_params() {
           .integer(&PomcpOptions::preferred_count, "preferred_count",
                    "prior visit count of a new node's preferred actions (n_init)", 0)
           .real(&PomcpOptions::preferred_value, "preferred_value",
-                "prior mean value of a new node's preferred actions (v_init)");
+                "prior mean value of a new node's preferred actions (v_init)")
+          .boolean(&PomcpOptions::legal_actions, "legal_actions",
+                   "the model's history policy's legal actions only: the others are never "
+                   "tried in the tree, and rollouts without a preferred action draw a legal one "
+                   "(needs a model with a history policy: rock_sample)");
   return binder;
 }
 

@@ -26,6 +26,10 @@ struct PomcpOptions {
   bool preferred_actions = false;
   int preferred_count = 10;
   double preferred_value = 1.0;
+  // The paper's code's legal actions, from the same policy: the others are
+  // never tried in the tree, and rollouts draw among the legal actions when
+  // there is no preferred one.
+  bool legal_actions = false;
 };
 
 class PomcpPlanner final : public Planner {
@@ -80,6 +84,7 @@ class PomcpPlanner final : public Planner {
 
   void simulate(std::span<const double> root_state);
   void expand(int node, std::span<const double> summary);
+  void set_prior(int node, std::span<const double> summary);
   int select_action(int node);
   double leaf_value(std::span<const double> s, int a_prev, int depth);
   void keep_subtree(int new_root);
@@ -93,7 +98,7 @@ class PomcpPlanner final : public Planner {
   ObservationDiscretiser discretiser_;
   LeafEstimator leaf_;
   ExplorationConstant exploration_;
-  const HistoryPolicy* policy_ = nullptr;  // set when options.preferred_actions
+  const HistoryPolicy* policy_ = nullptr;  // set when preferred_actions or legal_actions
   std::vector<double> real_summary_;       // the real history, for the root
   std::vector<double> summary_;            // the current simulation's history
   std::vector<int> preferred_;

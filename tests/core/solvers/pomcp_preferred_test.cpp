@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -68,6 +69,76 @@ TEST(PomcpPreferred, RockSampleMovesTowardsUnreadRocksAndChecksThem) {
   EXPECT_EQ(preferred(policy, h, m.num_actions()), std::vector<int>{RockSample::kEast});
 }
 
+std::vector<int> legal(const HistoryPolicy& policy, const std::vector<double>& summary,
+                       int num_actions) {
+  std::vector<int> out(static_cast<std::size_t>(num_actions));
+  out.resize(static_cast<std::size_t>(policy.legal_actions(summary, out)));
+  return out;
+}
+
+TEST(PomcpPreferred, RockSampleLegalActionsStayOnTheGridAndSkipSampledRocks) {
+  const RockSample m;
+  const HistoryPolicy& policy = *m.history_policy();
+  std::vector<double> h = started(policy);
+  // (0, 3) is no rock and x = 0 has no west: N, E, S and the 8 CHECKs.
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 6, 7,
+                              8, 9, 10, 11, 12}));
+  // On rock 1 at (0, 1): SAMPLE too; y = 1 still has a south.
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth,
+                              RockSample::kSample, 5, 6, 7, 8, 9, 10, 11, 12}));
+  // Sampled, rock 1 is neither sampled nor checked again.
+  extend(policy, h, RockSample::kSample, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 7, 8,
+                              9, 10, 11, 12}));
+  // (0, 0): no south either.
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, 5, 7, 8, 9, 10, 11, 12}));
+  // Tag's policy names none: every action is legal.
+  const Tag tag;
+  EXPECT_TRUE(legal(*tag.history_policy(), started(*tag.history_policy()), 5).empty());
+}
+
+// From the start, WEST (a bump) and SAMPLE (no rock) are illegal: with
+// legal_actions POMCP never tries them, and it tries every legal action.
+TEST(PomcpPreferred, LegalActionsAreTheOnlyOnesTried) {
+  const RockSample m;
+  for (const bool preferred : {false, true}) {
+    PomcpOptions o;
+    o.c = 20.0;
+    o.discretisation.kind = DiscretiserKind::grid;  // width 1: one child per reading
+    o.legal_actions = true;
+    o.preferred_actions = preferred;
+    PomcpPlanner planner(m, o, 7);
+    ParticleBelief b0(m.state_dim());
+    Rng rng(3);
+    std::vector<double> s(static_cast<std::size_t>(m.state_dim()));
+    for (int i = 0; i < 500; ++i) {
+      m.sample_initial_state(rng, s);
+      b0.push_back(s);
+    }
+    Budget budget;
+    budget.episodes = 2000;
+    const int a = planner.plan(b0, budget, 90);
+    const PlanStats& st = planner.last_stats();
+    EXPECT_NE(a, RockSample::kWest);
+    EXPECT_NE(a, RockSample::kSample);
+    EXPECT_EQ(st.root_weight[RockSample::kWest], 0.0) << preferred;
+    EXPECT_EQ(st.root_weight[RockSample::kSample], 0.0) << preferred;
+    EXPECT_TRUE(std::isnan(st.root_q[RockSample::kWest]));
+    for (int b = 0; b < m.num_actions(); ++b) {
+      if (b != RockSample::kWest && b != RockSample::kSample) {
+        EXPECT_GT(st.root_weight[static_cast<std::size_t>(b)], 0.0) << b;
+      }
+    }
+  }
+}
+
 TEST(PomcpPreferred, TagTagsOnlyOnSameCellAndNeverMovesIntoAWall) {
   const Tag m;
   const HistoryPolicy& policy = *m.history_policy();
@@ -100,6 +171,21 @@ TEST(PomcpPreferred, OptionNeedsAModelWithAHistoryPolicy) {
               "pomcp: preferred_actions = true needs a model with a history policy; 'bandit' "
               "has none (rock_sample and tag have one)");
   }
+  o.preferred_actions = false;
+  o.legal_actions = true;
+  EXPECT_THROW(
+      {
+        try {
+          PomcpPlanner planner(plain, o, 1);
+        } catch (const Error& e) {
+          EXPECT_EQ(e.code(), ErrorCode::config);
+          EXPECT_EQ(std::string(e.what()).rfind("pomcp: legal_actions = true needs a model", 0),
+                    0u)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
 }
 
 // Tag at 1000 episodes per step, c 10, grid width 1, 20 seeded runs. Without
