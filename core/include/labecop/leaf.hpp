@@ -24,8 +24,7 @@ class LeafEstimator {
   // §POMCP.5). `summary` is the history so far; it is extended along the
   // rollout.
   double history_rollout(const HistoryPolicy& policy, bool preferred, bool legal,
-                         std::span<const double> s, std::span<double> summary, int depth,
-                         Rng& rng);
+                         std::span<const double> s, std::span<double> summary, int depth, Rng& rng);
   void set_max_depth(int max_depth) { max_depth_ = max_depth; }
 
  private:

@@ -82,8 +82,8 @@ TEST(PomcpPreferred, RockSampleLegalActionsStayOnTheGridAndSkipSampledRocks) {
   std::vector<double> h = started(policy);
   // (0, 3) is no rock and x = 0 has no west: N, E, S and the 8 CHECKs.
   EXPECT_EQ(legal(policy, h, m.num_actions()),
-            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 6, 7,
-                              8, 9, 10, 11, 12}));
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 6, 7, 8,
+                              9, 10, 11, 12}));
   // On rock 1 at (0, 1): SAMPLE too; y = 1 still has a south.
   extend(policy, h, RockSample::kSouth, RockSample::kNone);
   extend(policy, h, RockSample::kSouth, RockSample::kNone);
@@ -93,8 +93,8 @@ TEST(PomcpPreferred, RockSampleLegalActionsStayOnTheGridAndSkipSampledRocks) {
   // Sampled, rock 1 is neither sampled nor checked again.
   extend(policy, h, RockSample::kSample, RockSample::kNone);
   EXPECT_EQ(legal(policy, h, m.num_actions()),
-            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 7, 8,
-                              9, 10, 11, 12}));
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 7, 8, 9,
+                              10, 11, 12}));
   // (0, 0): no south either.
   extend(policy, h, RockSample::kSouth, RockSample::kNone);
   EXPECT_EQ(legal(policy, h, m.num_actions()),
@@ -179,8 +179,7 @@ TEST(PomcpPreferred, OptionNeedsAModelWithAHistoryPolicy) {
           PomcpPlanner planner(plain, o, 1);
         } catch (const Error& e) {
           EXPECT_EQ(e.code(), ErrorCode::config);
-          EXPECT_EQ(std::string(e.what()).rfind("pomcp: legal_actions = true needs a model", 0),
-                    0u)
+          EXPECT_EQ(std::string(e.what()).rfind("pomcp: legal_actions = true needs a model", 0), 0u)
               << e.what();
           throw;
         }
