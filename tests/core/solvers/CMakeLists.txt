@@ -11,4 +11,4 @@ labecop_add_gtests(solvers
     labecop_light_dark_test "*"
     pomcp_rock_sample_test "*"
     exploration_test "Solvers/SenseThenGuessRuns.*"
-    pomcp_preferred_test "PomcpPreferred.TagReachesThePublishedLevelAtAThousandEpisodes")
+    pomcp_preferred_test "PomcpPreferred.TagReachesThePublishedLevelAtAThousandEpisodes:PomcpPreferred.RockSampleLegalActionsLiftPreferredPomcpAtAThousandEpisodes")

@@ -222,3 +222,43 @@ TEST(PomcpPreferred, TagReachesThePublishedLevelAtAThousandEpisodes) {
               s.mean, s.ci95, s.runs);
   EXPECT_GT(s.mean - s.ci95, -10.0);
 }
+
+// RockSample(7,8) at 1000 episodes per step, c 100 (scenarios/rock_sample.toml),
+// 20 seeded runs. With preferred actions alone POMCP bumps into walls and
+// samples empty cells in the tree (−100 each) and never exits: 3.69 ± 1.98
+// over 10 runs (docs/results.md §RockSample). With the paper's legal actions
+// as well it gets 9.38 ± 4.72 there, and 10.93 ± 2.61 (75 steps) in this
+// test. The bound fails if illegal actions come back into the tree or the
+// rollouts.
+TEST(PomcpPreferred, RockSampleLegalActionsLiftPreferredPomcpAtAThousandEpisodes) {
+  Registry registry;
+  register_native_scenarios(registry);
+  ModelSpec spec;
+  spec.scenario = "rock_sample";
+  const auto model = registry.make_model(spec)->create();
+  Params p;
+  p.set("c", 100.0);
+  p.set("discretisation.kind", std::string("grid"));
+  p.set("discretisation.width", 1.0);
+  p.set("preferred_actions", true);
+  p.set("legal_actions", true);
+  constexpr int kRuns = 20;
+  std::vector<double> returns;
+  double steps = 0;
+  for (int i = 0; i < kRuns; ++i) {
+    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
+    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
+    SimOptions o;
+    o.budget.episodes = 1000;
+    const RunResult r = simulate_run(*model, *planner, o, run_seed);
+    ASSERT_NE(r.terminal_reason, "error") << r.error;
+    returns.push_back(r.discounted_return);
+    steps += r.steps;
+  }
+  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  std::printf(
+      "POMCP RockSample, preferred + legal actions, 1000 episodes/step: %.2f +- %.2f over %d "
+      "runs, %.1f steps\n",
+      s.mean, s.ci95, s.runs, s.mean_steps);
+  EXPECT_GT(s.mean - s.ci95, 5.0);
+}
