@@ -1,0 +1,56 @@
+// POMCP with Silver & Veness's domain knowledge (preferred and legal actions,
+// docs/solvers.md §POMCP.5) on RockSample(7,8) at 10,000 episodes per step,
+// c 20 (the paper's code's c: the reward range), 10 seeded runs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "labecop/registry.hpp"
+#include "labecop/scenarios.hpp"
+#include "labecop/simulator.hpp"
+#include "tree_solver_testing.hpp"
+
+using namespace labecop;
+
+// The CLI's same 10 runs give 16.41 ± 4.64 (39 steps); with preferred actions
+// alone 4.64 ± 2.93 at c 100 and every run ends at 90 steps
+// (docs/results.md §RockSample). The published POMCP range is 16.8–20.7. The
+// bound 10 fails if the legal actions or the preferred prior stop working
+// (the robot then dithers over CHECKs and never exits).
+TEST(PomcpPreferredSlow, RockSampleNearsThePublishedRangeAtTenThousandEpisodes) {
+  Registry registry;
+  register_native_scenarios(registry);
+  ModelSpec spec;
+  spec.scenario = "rock_sample";
+  const auto model = registry.make_model(spec)->create();
+  Params p;
+  p.set("c", 20.0);
+  p.set("discretisation.kind", std::string("grid"));
+  p.set("discretisation.width", 1.0);
+  p.set("preferred_actions", true);
+  p.set("legal_actions", true);
+  constexpr int kRuns = 10;
+  std::vector<double> returns;
+  double steps = 0;
+  int exits = 0;
+  for (int i = 0; i < kRuns; ++i) {
+    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
+    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
+    SimOptions o;
+    o.budget.episodes = 10000;
+    const RunResult r = simulate_run(*model, *planner, o, run_seed);
+    ASSERT_NE(r.terminal_reason, "error") << r.error;
+    returns.push_back(r.discounted_return);
+    steps += r.steps;
+    exits += r.terminal_reason == "terminal";
+  }
+  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  std::printf(
+      "POMCP RockSample, preferred + legal, c 20, 10000 episodes/step: %.2f +- %.2f over %d "
+      "runs, %.1f steps, %d exits\n",
+      s.mean, s.ci95, s.runs, s.mean_steps, exits);
+  EXPECT_GT(s.mean - s.ci95, 10.0);
+  EXPECT_GE(exits, kRuns / 2);
+}
