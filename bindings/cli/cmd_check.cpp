@@ -55,6 +55,17 @@ int check(lbc_experiment* e, const CheckOptions& o) {
   return 0;
 }
 
+// check validates the whole file and runs nothing, so the options that pick
+// a share of the runs or compare their results have nothing to act on; they
+// are refused rather than silently ignored. Returns the first one given.
+const char* run_only_option(const RunOptions& o) {
+  if (o.shard_count > 1) return "--shard";
+  if (o.run_from > 0 || o.run_to >= 0) return "--run-range";
+  if (!o.points.empty()) return "--point";
+  if (o.paired) return "--paired";
+  return nullptr;
+}
+
 }  // namespace
 
 Command add_check_command(CLI::App& app, const std::string& command_line) {
@@ -65,6 +76,13 @@ Command add_check_command(CLI::App& app, const std::string& command_line) {
   command->add_flag("--print-effective", o->print_effective,
                     "print the configuration with every default filled in");
   return {command, [o] {
+            if (const char* option = run_only_option(o->run)) {
+              std::fprintf(stderr,
+                           "labecop-cli check: %s applies to 'run' (and --paired to "
+                           "'summarize'); check validates the whole file and runs nothing\n",
+                           option);
+              return 2;
+            }
             return with_experiment(o->run, [&o](lbc_experiment* e) { return check(e, *o); });
           }};
 }

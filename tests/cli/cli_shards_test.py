@@ -148,6 +148,13 @@ def case_share_options():
     require("--run-range needs A:B with A < B" in p.stderr, "empty range refused", p)
     p = run(toml, "--point", "9", "--out", "", expect=1)
     require("--point 9: the experiment has no such sweep point" in p.stderr, "bad point", p)
+    # check runs nothing: the options of a share or a comparison are refused.
+    for option in (["--shard", "2/3"], ["--run-range", "1:3"], ["--point", "0"], ["--paired"]):
+        p = run("check", toml, *option, expect=2)
+        require(p.stderr == f"labecop-cli check: {option[0]} applies to 'run' (and --paired to "
+                "'summarize'); check validates the whole file and runs nothing\n",
+                f"check refuses {option[0]}", p)
+    run("check", toml, "--shard", "1/1", expect=0)
 
 
 def case_summarize_checks():
