@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -68,6 +69,76 @@ TEST(PomcpPreferred, RockSampleMovesTowardsUnreadRocksAndChecksThem) {
   EXPECT_EQ(preferred(policy, h, m.num_actions()), std::vector<int>{RockSample::kEast});
 }
 
+std::vector<int> legal(const HistoryPolicy& policy, const std::vector<double>& summary,
+                       int num_actions) {
+  std::vector<int> out(static_cast<std::size_t>(num_actions));
+  out.resize(static_cast<std::size_t>(policy.legal_actions(summary, out)));
+  return out;
+}
+
+TEST(PomcpPreferred, RockSampleLegalActionsStayOnTheGridAndSkipSampledRocks) {
+  const RockSample m;
+  const HistoryPolicy& policy = *m.history_policy();
+  std::vector<double> h = started(policy);
+  // (0, 3) is no rock and x = 0 has no west: N, E, S and the 8 CHECKs.
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 6, 7, 8,
+                              9, 10, 11, 12}));
+  // On rock 1 at (0, 1): SAMPLE too; y = 1 still has a south.
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth,
+                              RockSample::kSample, 5, 6, 7, 8, 9, 10, 11, 12}));
+  // Sampled, rock 1 is neither sampled nor checked again.
+  extend(policy, h, RockSample::kSample, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, RockSample::kSouth, 5, 7, 8, 9,
+                              10, 11, 12}));
+  // (0, 0): no south either.
+  extend(policy, h, RockSample::kSouth, RockSample::kNone);
+  EXPECT_EQ(legal(policy, h, m.num_actions()),
+            (std::vector<int>{RockSample::kNorth, RockSample::kEast, 5, 7, 8, 9, 10, 11, 12}));
+  // Tag's policy names none: every action is legal.
+  const Tag tag;
+  EXPECT_TRUE(legal(*tag.history_policy(), started(*tag.history_policy()), 5).empty());
+}
+
+// From the start, WEST (a bump) and SAMPLE (no rock) are illegal: with
+// legal_actions POMCP never tries them, and it tries every legal action.
+TEST(PomcpPreferred, LegalActionsAreTheOnlyOnesTried) {
+  const RockSample m;
+  for (const bool preferred : {false, true}) {
+    PomcpOptions o;
+    o.c = 20.0;
+    o.discretisation.kind = DiscretiserKind::grid;  // width 1: one child per reading
+    o.legal_actions = true;
+    o.preferred_actions = preferred;
+    PomcpPlanner planner(m, o, 7);
+    ParticleBelief b0(m.state_dim());
+    Rng rng(3);
+    std::vector<double> s(static_cast<std::size_t>(m.state_dim()));
+    for (int i = 0; i < 500; ++i) {
+      m.sample_initial_state(rng, s);
+      b0.push_back(s);
+    }
+    Budget budget;
+    budget.episodes = 2000;
+    const int a = planner.plan(b0, budget, 90);
+    const PlanStats& st = planner.last_stats();
+    EXPECT_NE(a, RockSample::kWest);
+    EXPECT_NE(a, RockSample::kSample);
+    EXPECT_EQ(st.root_weight[RockSample::kWest], 0.0) << preferred;
+    EXPECT_EQ(st.root_weight[RockSample::kSample], 0.0) << preferred;
+    EXPECT_TRUE(std::isnan(st.root_q[RockSample::kWest]));
+    for (int b = 0; b < m.num_actions(); ++b) {
+      if (b != RockSample::kWest && b != RockSample::kSample) {
+        EXPECT_GT(st.root_weight[static_cast<std::size_t>(b)], 0.0) << b;
+      }
+    }
+  }
+}
+
 TEST(PomcpPreferred, TagTagsOnlyOnSameCellAndNeverMovesIntoAWall) {
   const Tag m;
   const HistoryPolicy& policy = *m.history_policy();
@@ -100,6 +171,20 @@ TEST(PomcpPreferred, OptionNeedsAModelWithAHistoryPolicy) {
               "pomcp: preferred_actions = true needs a model with a history policy; 'bandit' "
               "has none (rock_sample and tag have one)");
   }
+  o.preferred_actions = false;
+  o.legal_actions = true;
+  EXPECT_THROW(
+      {
+        try {
+          PomcpPlanner planner(plain, o, 1);
+        } catch (const Error& e) {
+          EXPECT_EQ(e.code(), ErrorCode::config);
+          EXPECT_EQ(std::string(e.what()).rfind("pomcp: legal_actions = true needs a model", 0), 0u)
+              << e.what();
+          throw;
+        }
+      },
+      Error);
 }
 
 // Tag at 1000 episodes per step, c 10, grid width 1, 20 seeded runs. Without
@@ -136,4 +221,44 @@ TEST(PomcpPreferred, TagReachesThePublishedLevelAtAThousandEpisodes) {
   std::printf("POMCP Tag, preferred actions, 1000 episodes/step: %.2f +- %.2f over %d runs\n",
               s.mean, s.ci95, s.runs);
   EXPECT_GT(s.mean - s.ci95, -10.0);
+}
+
+// RockSample(7,8) at 1000 episodes per step, c 100 (scenarios/rock_sample.toml),
+// 20 seeded runs. With preferred actions alone POMCP bumps into walls and
+// samples empty cells in the tree (−100 each) and never exits: 3.69 ± 1.98
+// over 10 runs (docs/results.md §RockSample). With the paper's legal actions
+// as well it gets 9.38 ± 4.72 there, and 10.93 ± 2.61 (75 steps) in this
+// test. The bound fails if illegal actions come back into the tree or the
+// rollouts.
+TEST(PomcpPreferred, RockSampleLegalActionsLiftPreferredPomcpAtAThousandEpisodes) {
+  Registry registry;
+  register_native_scenarios(registry);
+  ModelSpec spec;
+  spec.scenario = "rock_sample";
+  const auto model = registry.make_model(spec)->create();
+  Params p;
+  p.set("c", 100.0);
+  p.set("discretisation.kind", std::string("grid"));
+  p.set("discretisation.width", 1.0);
+  p.set("preferred_actions", true);
+  p.set("legal_actions", true);
+  constexpr int kRuns = 20;
+  std::vector<double> returns;
+  double steps = 0;
+  for (int i = 0; i < kRuns; ++i) {
+    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
+    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
+    SimOptions o;
+    o.budget.episodes = 1000;
+    const RunResult r = simulate_run(*model, *planner, o, run_seed);
+    ASSERT_NE(r.terminal_reason, "error") << r.error;
+    returns.push_back(r.discounted_return);
+    steps += r.steps;
+  }
+  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  std::printf(
+      "POMCP RockSample, preferred + legal actions, 1000 episodes/step: %.2f +- %.2f over %d "
+      "runs, %.1f steps\n",
+      s.mean, s.ci95, s.runs, s.mean_steps);
+  EXPECT_GT(s.mean - s.ci95, 5.0);
 }
