@@ -6,6 +6,10 @@
 //
 // Filter with --benchmark_filter, e.g. 'LightDark1D/new' or '/1000/'; the old
 // planner at 100k stored takes minutes to fill its store.
+//
+// Under `valgrind --tool=callgrind --collect-atstart=no`, only the measured
+// episodes are counted (the store is filled outside), so instructions per
+// re-weighted entry = Ir / (entries/episode · iterations), whatever the load.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -16,6 +20,12 @@
 #include "legacy/legacy_labecop.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
 #include "passage/passage.hpp"
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_TOGGLE_COLLECT
+#endif
 
 using namespace labecop;
 
@@ -41,10 +51,12 @@ void run(benchmark::State& state, const Model& model, const OptionsT& options) {
   for (std::size_t i = 0; i < stored; ++i) planner.sample_episode();
   const std::uint64_t before = planner.reweighted_entries();
   std::int64_t episodes = 0;
+  CALLGRIND_TOGGLE_COLLECT;
   for (auto _ : state) {
     planner.sample_episode();
     ++episodes;
   }
+  CALLGRIND_TOGGLE_COLLECT;
   const auto entries = static_cast<double>(planner.reweighted_entries() - before);
   state.counters["episodes/s"] =
       benchmark::Counter(static_cast<double>(episodes), benchmark::Counter::kIsRate);
