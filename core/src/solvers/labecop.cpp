@@ -17,12 +17,20 @@ constexpr double kHalfLog2Pi = 0.91893853320467274178;
 }  // namespace
 
 void BeliefStats::reset(int num_actions) {
+  const auto n = static_cast<std::size_t>(num_actions);
   shift = kNegInf;
-  wsum.assign(static_cast<std::size_t>(num_actions), 0.0);
-  ssum.assign(static_cast<std::size_t>(num_actions), 0.0);
   wtot = 0.0;
   nplus = 0;
-  underflowed.assign(static_cast<std::size_t>(num_actions), 0);
+  if (wsum.size() == n && ssum.size() == n && underflowed.size() == n) {
+    // Per depth of every episode: no reallocation, no new size.
+    std::fill(wsum.begin(), wsum.end(), 0.0);
+    std::fill(ssum.begin(), ssum.end(), 0.0);
+    std::fill(underflowed.begin(), underflowed.end(), std::uint8_t{0});
+    return;
+  }
+  wsum.assign(n, 0.0);
+  ssum.assign(n, 0.0);
+  underflowed.assign(n, 0);
 }
 
 ActionChoice select_action(const BeliefStats& stats, double c, Rng& rng, std::vector<int>& ties) {
@@ -136,6 +144,8 @@ std::int32_t LabecopPlanner::new_node(std::uint32_t depth, std::int32_t parent_n
   n.pred.clear();
   n.pred_ok.clear();
   n.all_pred_ok = true;
+  n.unit_count = true;
+  n.ended_classes.clear();
   n.table.clear();
   return static_cast<std::int32_t>(num_nodes_++);
 }
@@ -199,9 +209,23 @@ std::uint32_t LabecopPlanner::add_class(Node& node, std::uint32_t parent,
   return k;
 }
 
+void LabecopPlanner::add_episodes(Node& node, std::uint32_t cls, double episodes, double ended,
+                                  double value_sum) {
+  node.count[cls] += episodes;
+  node.parent_value[cls] += value_sum;
+  if (node.count[cls] > 1.0) node.unit_count = false;
+  if (ended > 0.0) {
+    if (node.ended[cls] == 0.0) node.ended_classes.push_back(cls);
+    node.ended[cls] += ended;
+  }
+}
+
 void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
-  const std::size_t at = node.pred.size();
-  node.pred.resize(at + 2 * obs_dim_ + 1, 0.0);
+  const std::size_t cls = node.pred_ok.size();
+  const std::size_t block = kernels::pred_block(obs_dim_);
+  // A new block of kPredLanes classes, zero-filled: the padding lanes stay finite.
+  if (cls % kernels::kPredLanes == 0) node.pred.resize(node.pred.size() + block, 0.0);
+  double* p = node.pred.data() + (cls / kernels::kPredLanes) * block + cls % kernels::kPredLanes;
   const int action = node.via_action;
   const bool ok = model_.is_observation_informative(action) && gaussian_ &&
                   gaussian_->predict_gaussian_observation(stored_state(state), action,
@@ -214,11 +238,11 @@ void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
         throw Error(ErrorCode::model, "model '" + model_.name() +
                                           "' predicted a non-finite observation or a "
                                           "non-positive observation std");
-      node.pred[at + k] = pred_mean_scratch_[k];
-      node.pred[at + obs_dim_ + k] = 1.0 / sd;
+      p[kernels::kPredLanes * k] = pred_mean_scratch_[k];
+      p[kernels::kPredLanes * (obs_dim_ + k)] = 1.0 / sd;
       log_norm -= std::log(sd) + kHalfLog2Pi;
     }
-    node.pred[at + 2 * obs_dim_] = log_norm;
+    p[kernels::kPredLanes * 2 * obs_dim_] = log_norm;
   }
   node.pred_ok.push_back(ok ? 1 : 0);
   node.all_pred_ok = node.all_pred_ok && ok;
@@ -226,13 +250,15 @@ void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
 
 double LabecopPlanner::class_log_density(const Node& node, std::size_t cls,
                                          std::span<const double> o) const {
-  const double* p = node.pred.data() + cls * (2 * obs_dim_ + 1);
+  constexpr std::size_t lanes = kernels::kPredLanes;
+  const double* p =
+      node.pred.data() + (cls / lanes) * kernels::pred_block(obs_dim_) + cls % lanes;
   double q = 0.0;
   for (std::size_t k = 0; k < obs_dim_; ++k) {
-    const double z = (o[k] - p[k]) * p[obs_dim_ + k];
+    const double z = (o[k] - p[lanes * k]) * p[lanes * (obs_dim_ + k)];
     q += z * z;
   }
-  return p[2 * obs_dim_] - 0.5 * q;
+  return p[lanes * 2 * obs_dim_] - 0.5 * q;
 }
 
 void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
@@ -273,32 +299,37 @@ void LabecopPlanner::compute_stats(const Node& node, DepthScratch& at) {
   BeliefStats& st = at.stats;
   st.reset(num_actions_);
   st.shift = at.shift;
-  const std::size_t n = node.parent.size();
-  at.weight.resize(n);
-  const kernels::WeightTotals totals = kernels::exp_weights(
-      at.logw.data(), at.shift, node.count.data(),
-      options_.count_ended_in_nplus ? nullptr : node.ended.data(), n, at.weight.data());
-  st.wtot = totals.wtot;
-  st.nplus = static_cast<std::size_t>(totals.nplus);
-  // W(b, a) and Σ w·V of an action are sums over the classes of its child node.
+  // W(b, a), Σ w·V and the share of N+ of an action are sums over the classes of its child
+  // node, each weighted by its parent class; W(b) and N+ add the episodes that end here.
+  // One pass per child, exp included (docs/labecop.md §Kernels).
+  double wtot = 0.0, nplus = 0.0;
   for (std::size_t a = 0; a < node.child.size(); ++a) {
     if (node.child[a] < 0) continue;
     const Node& c = nodes_[static_cast<std::size_t>(node.child[a])];
-    kernels::action_sums(at.weight.data(), c.parent.data(), c.count.data(), c.parent_value.data(),
-                         c.parent.size(), st.wsum[a], st.ssum[a]);
-    if (st.wsum[a] > 0.0) continue;
-    // Every weight below e^-708 of the maximum, or every entry negligible?
-    for (const std::uint32_t p : c.parent)
-      if (at.logw[p] != kNegInf) {
-        st.underflowed[a] = 1;
-        break;
-      }
+    const kernels::ClassSums sums =
+        kernels::action_sums(at.logw.data(), at.shift, c.parent.data(),
+                             c.unit_count ? nullptr : c.count.data(), c.parent_value.data(),
+                             c.parent.size());
+    st.wsum[a] = sums.wsum;
+    st.ssum[a] = sums.ssum;
+    wtot += sums.wsum;
+    nplus += sums.finite;
+    // Entries with weight, every one below e^-708 of the maximum.
+    st.underflowed[a] = sums.wsum <= 0.0 && sums.finite > 0.0 ? 1 : 0;
   }
+  const kernels::ClassSums ended =
+      kernels::ended_sums(at.logw.data(), at.shift, node.ended_classes.data(), node.ended.data(),
+                          node.ended_classes.size());
+  st.wtot = wtot + ended.wsum;
+  if (options_.count_ended_in_nplus) nplus += ended.finite;
+  st.nplus = static_cast<std::size_t>(nplus);
 }
 
 void LabecopPlanner::extract_into(std::span<const double> from_logw, const Node& to, int action,
                                   std::span<const double> o, DepthScratch& next) {
-  next.logw.resize(to.parent.size());
+  // Grow only: resizing down and up would zero-fill the buffer every episode.
+  next.n = to.parent.size();
+  if (next.logw.size() < next.n) next.logw.resize(next.n);
   next.shift = reweight(from_logw, to, action, o, next);
   if (!std::isinf(options_.trunc)) drop_negligible(next);
   if (options_.max_extracted > 0) subsample(next);
@@ -314,36 +345,38 @@ double LabecopPlanner::reweight(std::span<const double> from_logw, const Node& t
   if (to.all_pred_ok)  // cached predictions: no model call in the hot loop
     return kernels::gather_gaussian_logw(from_logw.data(), to.parent.data(), to.pred.data(),
                                          obs_dim_, o.data(), n, out);
-  batch_logz_.resize(n);
+  // Grow only (no zero-fill per episode); the first n values are this depth's.
+  if (batch_logz_.size() < n) batch_logz_.resize(n);
+  const std::span<double> log_z(batch_logz_.data(), n);
   if (to.pred_ok[0]) {
     for (std::size_t k = 0; k < n; ++k)
-      batch_logz_[k] =
+      log_z[k] =
           to.pred_ok[k]
               ? class_log_density(to, k, o)
               : checked_log_density(model_.obs_log_density(stored_state(to.state[k]), action, o),
                                     model_, action);
   } else {
-    batch_states_.resize(n * dim_);
+    if (batch_states_.size() < n * dim_) batch_states_.resize(n * dim_);
     for (std::size_t k = 0; k < n; ++k) {
       const auto s = stored_state(to.state[k]);
       std::copy(s.begin(), s.end(), batch_states_.begin() + static_cast<std::ptrdiff_t>(k * dim_));
     }
-    model_.obs_log_density_batch(batch_states_, action, o, batch_logz_);
-    check_log_densities(batch_logz_, model_, action);
+    model_.obs_log_density_batch({batch_states_.data(), n * dim_}, action, o, log_z);
+    check_log_densities(log_z, model_, action);
   }
-  return kernels::gather_add_logw(from_logw.data(), to.parent.data(), batch_logz_.data(), n, out);
+  return kernels::gather_add_logw(from_logw.data(), to.parent.data(), log_z.data(), n, out);
 }
 
 void LabecopPlanner::drop_negligible(DepthScratch& next) const {
   // Negligible classes get weight 0 (-inf) for the rest of this episode.
   const double floor = next.shift - options_.trunc;
-  for (double& lw : next.logw)
-    if (lw < floor) lw = kNegInf;
+  for (std::size_t k = 0; k < next.n; ++k)
+    if (next.logw[k] < floor) next.logw[k] = kNegInf;
 }
 
 void LabecopPlanner::subsample(DepthScratch& next) {
   active_.clear();
-  for (std::size_t k = 0; k < next.logw.size(); ++k)
+  for (std::size_t k = 0; k < next.n; ++k)
     if (next.logw[k] != kNegInf) active_.push_back(static_cast<std::uint32_t>(k));
   const std::size_t kept = active_.size();
   const std::size_t m = options_.max_extracted;
@@ -488,13 +521,10 @@ void LabecopPlanner::insert_episode(int length, std::uint32_t particle) {
     Node& c = nodes_[static_cast<std::size_t>(child)];
     cls = find_or_add_class(c, cls,
                             {episode_states_.data() + static_cast<std::size_t>(d) * dim_, dim_});
-    c.count[cls] += 1.0;
-    c.parent_value[cls] += at.value;
+    add_episodes(c, cls, 1.0, d == length ? 1.0 : 0.0, at.value);
     node = child;
   }
-  if (length > 0)
-    nodes_[static_cast<std::size_t>(node)].ended[cls] += 1.0;
-  else
+  if (length == 0)
     ++root_ended_;
   episode_end_.push_back({static_cast<std::uint32_t>(node), cls});
   ++root_entries_;

@@ -30,17 +30,17 @@ struct Table {
   Isa isa;
   decltype(&portable::gather_gaussian_logw) gather_gaussian_logw;
   decltype(&portable::gather_add_logw) gather_add_logw;
-  decltype(&portable::exp_weights) exp_weights;
   decltype(&portable::action_sums) action_sums;
+  decltype(&portable::ended_sums) ended_sums;
   decltype(&portable::exp_no_denormal) exp_no_denormal;
 };
 
-constexpr Table kPortable{
-    Isa::portable,         portable::gather_gaussian_logw, portable::gather_add_logw,
-    portable::exp_weights, portable::action_sums,          portable::exp_no_denormal};
+constexpr Table kPortable{Isa::portable,         portable::gather_gaussian_logw,
+                          portable::gather_add_logw, portable::action_sums,
+                          portable::ended_sums,      portable::exp_no_denormal};
 #ifdef LABECOP_KERNELS_AVX2
-constexpr Table kAvx2{Isa::avx2,         avx2::gather_gaussian_logw, avx2::gather_add_logw,
-                      avx2::exp_weights, avx2::action_sums,          avx2::exp_no_denormal};
+constexpr Table kAvx2{Isa::avx2,           avx2::gather_gaussian_logw, avx2::gather_add_logw,
+                      avx2::action_sums,   avx2::ended_sums,           avx2::exp_no_denormal};
 #endif
 
 bool cpu_has_avx2() {
@@ -91,14 +91,14 @@ double gather_add_logw(const double* parent_logw, const std::uint32_t* parent, c
   return table().gather_add_logw(parent_logw, parent, log_z, n, out);
 }
 
-WeightTotals exp_weights(const double* logw, double shift, const double* count, const double* ended,
-                         std::size_t n, double* w) {
-  return table().exp_weights(logw, shift, count, ended, n, w);
+ClassSums action_sums(const double* logw, double shift, const std::uint32_t* parent,
+                      const double* count, const double* value_sum, std::size_t n) {
+  return table().action_sums(logw, shift, parent, count, value_sum, n);
 }
 
-void action_sums(const double* w, const std::uint32_t* parent, const double* count,
-                 const double* value_sum, std::size_t n, double& wsum, double& ssum) {
-  table().action_sums(w, parent, count, value_sum, n, wsum, ssum);
+ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,
+                     const double* ended, std::size_t n) {
+  return table().ended_sums(logw, shift, cls, ended, n);
 }
 
 void exp_no_denormal(const double* x, std::size_t n, double* out) {

@@ -73,19 +73,19 @@ LBC_ATTR inline v4d vexp(v4d x) {
 LBC_ATTR double gather_gaussian_logw(const double* parent_logw, const std::uint32_t* parent,
                                      const double* pred, std::size_t obs_dim, const double* o,
                                      std::size_t n, double* out) {
-  const std::size_t stride = 2 * obs_dim + 1;
+  // Blocks of four classes: obs_dim vectors of means, obs_dim of 1/sd, one of log-norms.
+  const std::size_t block = 4 * (2 * obs_dim + 1);
   v4d top = splat(kNegInfinity);
   for (std::size_t i = 0; i < n; i += 4) {
     const std::size_t len = std::min<std::size_t>(4, n - i);
-    const double* p = pred + i * stride;
+    const double* p = pred + (i / 4) * block;
     v4d q = splat(0.0);
     for (std::size_t k = 0; k < obs_dim; ++k) {
-      const v4d z = (o[k] - load_strided(p + k, stride, len, 0.0)) *
-                    load_strided(p + obs_dim + k, stride, len, 0.0);
+      const v4d z = (o[k] - load(p + 4 * k)) * load(p + 4 * (obs_dim + k));
       q = q + z * z;
     }
-    const v4d norm = load_strided(p + 2 * obs_dim, stride, len, 0.0);
-    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (norm - 0.5 * q);
+    // Lanes past n are padding (finite, see kernels.hpp) and get -inf from the gather.
+    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (load(p + 8 * obs_dim) - 0.5 * q);
     top = vmax(top, lw);
     store_partial(out + i, lw, len);
   }
@@ -105,34 +105,51 @@ LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* 
   return hmax(top);
 }
 
-LBC_ATTR WeightTotals exp_weights(const double* logw, double shift, const double* count,
-                                  const double* ended, std::size_t n, double* w) {
-  const double s = shift == kNegInfinity ? 0.0 : shift;
-  v4d wtot = splat(0.0), nplus = splat(0.0);
+// The loop of action_sums; kUnit: every count is 1, so it is not read. w · 1 = w and
+// Σ 1 over finite entries equal the sums with the counts exactly.
+template <bool kUnit>
+LBC_ATTR inline ClassSums action_sums_loop(const double* logw, double s,
+                                           const std::uint32_t* parent, const double* count,
+                                           const double* value_sum, std::size_t n) {
+  v4d ws = splat(0.0), ss = splat(0.0), nf = splat(0.0);
   for (std::size_t i = 0; i < n; i += 4) {
     const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d lw = load_partial(logw + i, len, kNegInfinity);
-    const v4d c = load_partial(count + i, len, 0.0);
-    const v4d wi = vexp(lw - s);
-    wtot = wtot + wi * c;
-    const v4d counted = ended ? c - load_partial(ended + i, len, 0.0) : c;
-    nplus = nplus + select((v4i)(lw > kNegInfinity), counted, splat(0.0));
-    store_partial(w + i, wi, len);
-  }
-  return {hsum(wtot), hsum(nplus)};
-}
-
-LBC_ATTR void action_sums(const double* w, const std::uint32_t* parent, const double* count,
-                          const double* value_sum, std::size_t n, double& wsum, double& ssum) {
-  v4d ws = splat(0.0), ss = splat(0.0);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d wp = gather(w, parent + i, len, 0.0);
-    ws = ws + wp * load_partial(count + i, len, 0.0);
+    const v4d lw = gather(logw, parent + i, len, kNegInfinity);
+    const v4i finite = (v4i)(lw > kNegInfinity);
+    const v4d wp = vexp(lw - s);
+    if constexpr (kUnit) {
+      ws = ws + wp;
+      nf = nf + (v4d)(finite & (v4i)splat(1.0));
+    } else {
+      const v4d c = load_partial(count + i, len, 0.0);
+      ws = ws + wp * c;
+      nf = nf + select(finite, c, splat(0.0));
+    }
     ss = ss + wp * load_partial(value_sum + i, len, 0.0);
   }
-  wsum = hsum(ws);
-  ssum = hsum(ss);
+  return {hsum(ws), hsum(ss), hsum(nf)};
+}
+
+LBC_ATTR ClassSums action_sums(const double* logw, double shift, const std::uint32_t* parent,
+                               const double* count, const double* value_sum, std::size_t n) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  return count ? action_sums_loop<false>(logw, s, parent, count, value_sum, n)
+               : action_sums_loop<true>(logw, s, parent, nullptr, value_sum, n);
+}
+
+LBC_ATTR ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,
+                              const double* ended, std::size_t n) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  v4d ws = splat(0.0), nf = splat(0.0);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const v4d lw = gather(logw, cls + i, len, kNegInfinity);
+    const v4d wp = vexp(lw - s);
+    const v4d e = gather(ended, cls + i, len, 0.0);
+    ws = ws + wp * e;
+    nf = nf + select((v4i)(lw > kNegInfinity), e, splat(0.0));
+  }
+  return {hsum(ws), 0.0, hsum(nf)};
 }
 
 LBC_ATTR void exp_no_denormal(const double* x, std::size_t n, double* out) {

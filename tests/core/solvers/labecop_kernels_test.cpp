@@ -73,44 +73,83 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
   expect_avx2_dispatch_matches_the_cpu();
   Rng rng(3);
   const std::size_t n = 1003;  // not a multiple of the vector width
-  std::vector<double> parent_logw(n), pred(3 * n), count(n), value(n);
-  std::vector<std::uint32_t> parent(n);
+  const std::size_t blocks = (n + kernels::kPredLanes - 1) / kernels::kPredLanes;
+  std::vector<double> parent_logw(n), pred(blocks * kernels::pred_block(1), 0.0), count(n),
+      value(n), ended(n);
+  std::vector<std::uint32_t> parent(n), ended_cls;
   for (std::size_t k = 0; k < n; ++k) {
     parent_logw[k] = k % 97 == 0 ? -std::numeric_limits<double>::infinity() : -rng.uniform() * 900;
     parent[k] = static_cast<std::uint32_t>(rng.below(n));
-    pred[3 * k] = rng.uniform() * 10;
-    pred[3 * k + 1] = 0.5 + rng.uniform();
-    pred[3 * k + 2] = -rng.uniform();
+    double* p = pred.data() + (k / 4) * kernels::pred_block(1) + k % 4;
+    p[0] = rng.uniform() * 10;
+    p[4] = 0.5 + rng.uniform();
+    p[8] = -rng.uniform();
     count[k] = static_cast<double>(1 + rng.below(5));
     value[k] = rng.uniform() * 100 - 50;
+    if (k % 7 == 0) {
+      ended[k] = static_cast<double>(1 + rng.below(3));
+      ended_cls.push_back(static_cast<std::uint32_t>(k));
+    }
   }
   const double o = 4.2;
   struct Out {
-    std::vector<double> logw, w;
-    double top = 0, wtot = 0, nplus = 0, wsum = 0, ssum = 0;
+    std::vector<double> logw;
+    double top = 0;
+    kernels::ClassSums counted, unit, end;
   };
   auto run = [&](kernels::Isa isa) {
     kernels::set_isa(isa);
-    Out out{std::vector<double>(n), std::vector<double>(n)};
+    Out out;
+    out.logw.resize(n);
     out.top = kernels::gather_gaussian_logw(parent_logw.data(), parent.data(), pred.data(), 1, &o,
                                             n, out.logw.data());
-    const auto t =
-        kernels::exp_weights(out.logw.data(), out.top, count.data(), nullptr, n, out.w.data());
-    out.wtot = t.wtot;
-    out.nplus = t.nplus;
-    kernels::action_sums(out.w.data(), parent.data(), count.data(), value.data(), n, out.wsum,
-                         out.ssum);
+    out.counted =
+        kernels::action_sums(out.logw.data(), out.top, parent.data(), count.data(), value.data(), n);
+    out.unit = kernels::action_sums(out.logw.data(), out.top, parent.data(), nullptr, value.data(), n);
+    out.end = kernels::ended_sums(out.logw.data(), out.top, ended_cls.data(), ended.data(),
+                                  ended_cls.size());
     return out;
   };
   const Out a = run(kernels::Isa::avx2), b = run(kernels::Isa::portable);
   EXPECT_EQ(a.logw, b.logw);
-  EXPECT_EQ(a.w, b.w);
   EXPECT_EQ(a.top, b.top);
-  EXPECT_EQ(a.wtot, b.wtot);
-  EXPECT_EQ(a.nplus, b.nplus);
-  EXPECT_EQ(a.wsum, b.wsum);
-  EXPECT_EQ(a.ssum, b.ssum);
-  EXPECT_GT(a.wtot, 0.0);
+  for (const auto& [x, y] : {std::pair{a.counted, b.counted}, {a.unit, b.unit}, {a.end, b.end}}) {
+    EXPECT_EQ(x.wsum, y.wsum);
+    EXPECT_EQ(x.ssum, y.ssum);
+    EXPECT_EQ(x.finite, y.finite);
+    EXPECT_GT(x.wsum, 0.0);
+  }
+  // The kernels against a scalar loop over the same weights (the exp is checked above).
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* p = pred.data() + (k / 4) * kernels::pred_block(1) + k % 4;
+    const double z = (o - p[0]) * p[4];
+    ASSERT_EQ(a.logw[k], parent_logw[parent[k]] + (p[8] - 0.5 * (0.0 + z * z))) << k;
+  }
+  std::vector<double> w(n), shifted(n);
+  for (std::size_t k = 0; k < n; ++k) shifted[k] = a.logw[k] - a.top;
+  kernels::exp_no_denormal(shifted.data(), n, w.data());
+  double ws = 0, wc = 0, ss = 0, fin = 0, fin_c = 0, we = 0, fe = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t p = parent[k];
+    ws += w[p];
+    wc += w[p] * count[k];
+    ss += w[p] * value[k];
+    fin += a.logw[p] > -std::numeric_limits<double>::infinity() ? 1.0 : 0.0;
+    fin_c += a.logw[p] > -std::numeric_limits<double>::infinity() ? count[k] : 0.0;
+  }
+  for (const std::uint32_t j : ended_cls) {
+    we += w[j] * ended[j];
+    fe += a.logw[j] > -std::numeric_limits<double>::infinity() ? ended[j] : 0.0;
+  }
+  EXPECT_NEAR(a.unit.wsum, ws, 1e-12 * ws);
+  EXPECT_NEAR(a.counted.wsum, wc, 1e-12 * wc);
+  EXPECT_NEAR(a.counted.ssum, ss, 1e-12 * std::abs(ss) + 1e-12);
+  EXPECT_NEAR(a.unit.ssum, ss, 1e-12 * std::abs(ss) + 1e-12);
+  EXPECT_EQ(a.unit.finite, fin);
+  EXPECT_EQ(a.counted.finite, fin_c);
+  EXPECT_NEAR(a.end.wsum, we, 1e-12 * we);
+  EXPECT_EQ(a.end.finite, fe);
+  EXPECT_EQ(a.end.ssum, 0.0);
 }
 
 TEST(LabecopKernels, PlanningIsBitIdenticalOnBothPaths) {

@@ -120,16 +120,21 @@ class LabecopPlanner final : public Planner {
     std::vector<double> ended;          // of them, episodes that end here
     std::vector<double> parent_value;   // Σ V(h_(depth-1)) of the class's episodes
     // Cached Gaussian observation prediction of the class's state under via_action
-    // (docs/solvers.md §LABECOP.9): obs_dim means, obs_dim 1/std, -Σ ln std - d/2·ln 2π.
+    // (docs/solvers.md §LABECOP.9): obs_dim means, obs_dim 1/std, -Σ ln std - d/2·ln 2π,
+    // in blocks of 4 classes (kernels::pred_block, docs/labecop.md §Kernels).
     std::vector<double> pred;
     std::vector<std::uint8_t> pred_ok;
     bool all_pred_ok = true;
+    // Every count is 1 (always without merging): the kernels skip reading `count`.
+    bool unit_count = true;
+    // The classes with ended > 0, each once: W(b) and N+ add their weights to the actions'.
+    std::vector<std::uint32_t> ended_classes;
     std::vector<std::uint32_t> table;  // open-addressing hash: class index + 1, 0 = empty
   };
   // The new episode's record at one depth, reused between episodes; buffers only grow.
   struct DepthScratch {
-    std::vector<double> logw;    // per class of the current node, -inf once negligible
-    std::vector<double> weight;  // exp(logw - shift)
+    std::vector<double> logw;  // per class of the current node, -inf once negligible
+    std::size_t n = 0;         // classes of the node (logw only grows, so it may be longer)
     BeliefStats stats;
     double shift = 0.0;  // max of logw
     double self_logw = 0.0;
@@ -168,6 +173,9 @@ class LabecopPlanner final : public Planner {
   void insert_episode(int length, std::uint32_t particle);
   std::uint32_t find_or_add_class(Node& node, std::uint32_t parent, std::span<const double> s);
   std::uint32_t add_class(Node& node, std::uint32_t parent, std::span<const double> s);
+  // Adds `episodes` to the class and keeps unit_count and ended_classes up to date.
+  static void add_episodes(Node& node, std::uint32_t cls, double episodes, double ended,
+                           double value_sum);
   void grow_table(Node& node);
   std::uint64_t class_hash(std::uint32_t parent, std::span<const double> s) const;
   std::uint32_t store_state(std::span<const double> s);
