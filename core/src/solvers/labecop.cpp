@@ -300,16 +300,29 @@ void LabecopPlanner::compute_stats(const Node& node, DepthScratch& at) {
   st.reset(num_actions_);
   st.shift = at.shift;
   // W(b, a), Σ w·V and the share of N+ of an action are sums over the classes of its child
-  // node, each weighted by its parent class; W(b) and N+ add the episodes that end here.
-  // One pass per child, exp included (docs/labecop.md §Kernels).
+  // node, each weighted by its parent class; W(b) and N+ add the episodes that end here
+  // (docs/labecop.md §Kernels). The exp is taken per child class in the same pass, unless
+  // the children hold more classes than the node (merged classes that took several
+  // actions): then once per class of the node, into at.weight. Both give the same bits.
+  std::size_t child_classes = 0;
+  for (const std::int32_t c : node.child)
+    if (c >= 0) child_classes += nodes_[static_cast<std::size_t>(c)].parent.size();
+  const std::size_t n = node.parent.size();
+  const bool per_class = child_classes > n;
+  if (per_class) {
+    if (at.weight.size() < n) at.weight.resize(n);
+    kernels::exp_weights(at.logw.data(), at.shift, n, at.weight.data());
+  }
   double wtot = 0.0, nplus = 0.0;
   for (std::size_t a = 0; a < node.child.size(); ++a) {
     if (node.child[a] < 0) continue;
     const Node& c = nodes_[static_cast<std::size_t>(node.child[a])];
+    const double* count = c.unit_count ? nullptr : c.count.data();
     const kernels::ClassSums sums =
-        kernels::action_sums(at.logw.data(), at.shift, c.parent.data(),
-                             c.unit_count ? nullptr : c.count.data(), c.parent_value.data(),
-                             c.parent.size());
+        per_class ? kernels::weighted_sums(at.weight.data(), c.parent.data(), count,
+                                           c.parent_value.data(), c.parent.size())
+                  : kernels::action_sums(at.logw.data(), at.shift, c.parent.data(), count,
+                                         c.parent_value.data(), c.parent.size());
     st.wsum[a] = sums.wsum;
     st.ssum[a] = sums.ssum;
     wtot += sums.wsum;

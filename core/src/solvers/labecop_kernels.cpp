@@ -33,14 +33,18 @@ struct Table {
   decltype(&portable::action_sums) action_sums;
   decltype(&portable::ended_sums) ended_sums;
   decltype(&portable::exp_no_denormal) exp_no_denormal;
+  decltype(&portable::exp_weights) exp_weights;
+  decltype(&portable::weighted_sums) weighted_sums;
 };
 
 constexpr Table kPortable{Isa::portable,         portable::gather_gaussian_logw,
                           portable::gather_add_logw, portable::action_sums,
-                          portable::ended_sums,      portable::exp_no_denormal};
+                          portable::ended_sums,      portable::exp_no_denormal,
+                          portable::exp_weights,     portable::weighted_sums};
 #ifdef LABECOP_KERNELS_AVX2
 constexpr Table kAvx2{Isa::avx2,           avx2::gather_gaussian_logw, avx2::gather_add_logw,
-                      avx2::action_sums,   avx2::ended_sums,           avx2::exp_no_denormal};
+                      avx2::action_sums,   avx2::ended_sums,           avx2::exp_no_denormal,
+                      avx2::exp_weights,   avx2::weighted_sums};
 #endif
 
 bool cpu_has_avx2() {
@@ -99,6 +103,15 @@ ClassSums action_sums(const double* logw, double shift, const std::uint32_t* par
 ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,
                      const double* ended, std::size_t n) {
   return table().ended_sums(logw, shift, cls, ended, n);
+}
+
+void exp_weights(const double* logw, double shift, std::size_t n, double* w) {
+  table().exp_weights(logw, shift, n, w);
+}
+
+ClassSums weighted_sums(const double* w, const std::uint32_t* parent, const double* count,
+                        const double* value_sum, std::size_t n) {
+  return table().weighted_sums(w, parent, count, value_sum, n);
 }
 
 void exp_no_denormal(const double* x, std::size_t n, double* out) {

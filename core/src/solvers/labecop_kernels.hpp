@@ -46,6 +46,13 @@ struct ClassSums {
 // count[k] times (count null: once each). One pass, no weight buffer.
 ClassSums action_sums(const double* logw, double shift, const std::uint32_t* parent,
                       const double* count, const double* value_sum, std::size_t n);
+// The same in two passes, for nodes whose children hold more classes than the node (so
+// one exp per class of the node is cheaper): w[k] = exp(logw[k] - shift), or -0 where
+// logw[k] = -inf (the sign tells "no weight" from "underflowed" apart); then the sums
+// over a child's classes from w. Bit-identical to action_sums.
+void exp_weights(const double* logw, double shift, std::size_t n, double* w);
+ClassSums weighted_sums(const double* w, const std::uint32_t* parent, const double* count,
+                        const double* value_sum, std::size_t n);
 // The same for the episodes that end at the node: over the classes cls[k], counted
 // ended[cls[k]] times (ssum is 0).
 ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,

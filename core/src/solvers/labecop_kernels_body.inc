@@ -137,6 +137,44 @@ LBC_ATTR ClassSums action_sums(const double* logw, double shift, const std::uint
                : action_sums_loop<true>(logw, s, parent, nullptr, value_sum, n);
 }
 
+LBC_ATTR void exp_weights(const double* logw, double shift, std::size_t n, double* w) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const v4d lw = load_partial(logw + i, len, kNegInfinity);
+    // -0 marks -inf: adding ±0 to a sum that is never -0 leaves it unchanged.
+    store_partial(w + i, select((v4i)(lw > kNegInfinity), vexp(lw - s), splat(-0.0)), len);
+  }
+}
+
+template <bool kUnit>
+LBC_ATTR inline ClassSums weighted_sums_loop(const double* w, const std::uint32_t* parent,
+                                             const double* count, const double* value_sum,
+                                             std::size_t n) {
+  v4d ws = splat(0.0), ss = splat(0.0), nf = splat(0.0);
+  for (std::size_t i = 0; i < n; i += 4) {
+    const std::size_t len = std::min<std::size_t>(4, n - i);
+    const v4d wp = gather(w, parent + i, len, -0.0);
+    const v4i finite = ~((v4i)wp >> 63);  // sign bit clear
+    if constexpr (kUnit) {
+      ws = ws + wp;
+      nf = nf + (v4d)(finite & (v4i)splat(1.0));
+    } else {
+      const v4d c = load_partial(count + i, len, 0.0);
+      ws = ws + wp * c;
+      nf = nf + select(finite, c, splat(0.0));
+    }
+    ss = ss + wp * load_partial(value_sum + i, len, 0.0);
+  }
+  return {hsum(ws), hsum(ss), hsum(nf)};
+}
+
+LBC_ATTR ClassSums weighted_sums(const double* w, const std::uint32_t* parent, const double* count,
+                                 const double* value_sum, std::size_t n) {
+  return count ? weighted_sums_loop<false>(w, parent, count, value_sum, n)
+               : weighted_sums_loop<true>(w, parent, nullptr, value_sum, n);
+}
+
 LBC_ATTR ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,
                               const double* ended, std::size_t n) {
   const double s = shift == kNegInfinity ? 0.0 : shift;

@@ -95,7 +95,7 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
   struct Out {
     std::vector<double> logw;
     double top = 0;
-    kernels::ClassSums counted, unit, end;
+    kernels::ClassSums counted, unit, end, counted2, unit2;
   };
   auto run = [&](kernels::Isa isa) {
     kernels::set_isa(isa);
@@ -106,6 +106,11 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
     out.counted =
         kernels::action_sums(out.logw.data(), out.top, parent.data(), count.data(), value.data(), n);
     out.unit = kernels::action_sums(out.logw.data(), out.top, parent.data(), nullptr, value.data(), n);
+    // The two-pass form: the same bits.
+    std::vector<double> w(n);
+    kernels::exp_weights(out.logw.data(), out.top, n, w.data());
+    out.counted2 = kernels::weighted_sums(w.data(), parent.data(), count.data(), value.data(), n);
+    out.unit2 = kernels::weighted_sums(w.data(), parent.data(), nullptr, value.data(), n);
     out.end = kernels::ended_sums(out.logw.data(), out.top, ended_cls.data(), ended.data(),
                                   ended_cls.size());
     return out;
@@ -113,7 +118,8 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
   const Out a = run(kernels::Isa::avx2), b = run(kernels::Isa::portable);
   EXPECT_EQ(a.logw, b.logw);
   EXPECT_EQ(a.top, b.top);
-  for (const auto& [x, y] : {std::pair{a.counted, b.counted}, {a.unit, b.unit}, {a.end, b.end}}) {
+  for (const auto& [x, y] : {std::pair{a.counted, b.counted}, {a.unit, b.unit}, {a.end, b.end},
+                             {a.counted, a.counted2}, {a.unit, a.unit2}, {a.counted, b.counted2}}) {
     EXPECT_EQ(x.wsum, y.wsum);
     EXPECT_EQ(x.ssum, y.ssum);
     EXPECT_EQ(x.finite, y.finite);

@@ -135,6 +135,7 @@ class LabecopPlanner final : public Planner {
   struct DepthScratch {
     std::vector<double> logw;  // per class of the current node, -inf once negligible
     std::size_t n = 0;         // classes of the node (logw only grows, so it may be longer)
+    std::vector<double> weight;  // exp(logw - shift), when compute_stats needs it per class
     BeliefStats stats;
     double shift = 0.0;  // max of logw
     double self_logw = 0.0;
