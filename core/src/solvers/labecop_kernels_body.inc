@@ -70,26 +70,52 @@ LBC_ATTR inline v4d vexp(v4d x) {
   return select(below, splat(0.0), p * (v4d)exponent);
 }
 
+#define LBC_INLINE LBC_ATTR __attribute__((always_inline)) inline
+
+// One block of four classes (len < 4 only for the last): kDim = obs_dim, or 0 if not fixed.
+template <std::size_t kDim>
+LBC_INLINE v4d gaussian_block(const double* parent_logw, const std::uint32_t* parent,
+                              const double* p, std::size_t obs_dim, const double* o,
+                              std::size_t len) {
+  const std::size_t d = kDim ? kDim : obs_dim;
+  v4d q = splat(0.0);
+  for (std::size_t k = 0; k < d; ++k) {
+    const v4d z = (o[k] - load(p + 4 * k)) * load(p + 4 * (d + k));
+    q = q + z * z;
+  }
+  // Lanes past n are padding (finite, see kernels.hpp) and get -inf from the gather.
+  return gather(parent_logw, parent, len, kNegInfinity) + (load(p + 8 * d) - 0.5 * q);
+}
+
+template <std::size_t kDim>
+LBC_INLINE double gaussian_loop(const double* parent_logw, const std::uint32_t* parent,
+                                const double* pred, std::size_t obs_dim, const double* o,
+                                std::size_t n, double* out) {
+  // Blocks of four classes: obs_dim vectors of means, obs_dim of 1/sd, one of log-norms.
+  const std::size_t block = 4 * (2 * (kDim ? kDim : obs_dim) + 1);
+  v4d top = splat(kNegInfinity);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const v4d lw = gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim,
+                                        o, 4);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, 4);
+  }
+  if (i < n) {
+    const v4d lw = gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim,
+                                        o, n - i);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, n - i);
+  }
+  return hmax(top);
+}
+
 LBC_ATTR double gather_gaussian_logw(const double* parent_logw, const std::uint32_t* parent,
                                      const double* pred, std::size_t obs_dim, const double* o,
                                      std::size_t n, double* out) {
-  // Blocks of four classes: obs_dim vectors of means, obs_dim of 1/sd, one of log-norms.
-  const std::size_t block = 4 * (2 * obs_dim + 1);
-  v4d top = splat(kNegInfinity);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const double* p = pred + (i / 4) * block;
-    v4d q = splat(0.0);
-    for (std::size_t k = 0; k < obs_dim; ++k) {
-      const v4d z = (o[k] - load(p + 4 * k)) * load(p + 4 * (obs_dim + k));
-      q = q + z * z;
-    }
-    // Lanes past n are padding (finite, see kernels.hpp) and get -inf from the gather.
-    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (load(p + 8 * obs_dim) - 0.5 * q);
-    top = vmax(top, lw);
-    store_partial(out + i, lw, len);
-  }
-  return hmax(top);
+  if (obs_dim == 1) return gaussian_loop<1>(parent_logw, parent, pred, 1, o, n, out);
+  if (obs_dim == 2) return gaussian_loop<2>(parent_logw, parent, pred, 2, o, n, out);
+  return gaussian_loop<0>(parent_logw, parent, pred, obs_dim, o, n, out);
 }
 
 LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* parent,
@@ -105,29 +131,43 @@ LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* 
   return hmax(top);
 }
 
-// The loop of action_sums; kUnit: every count is 1, so it is not read. w · 1 = w and
-// Σ 1 over finite entries equal the sums with the counts exactly.
+// One block of action_sums / weighted_sums; kUnit: every count is 1, so it is not read.
+// w · 1 = w and Σ 1 over finite entries equal the sums with the counts exactly.
+struct Acc {
+  v4d ws, ss, nf;
+};
 template <bool kUnit>
-LBC_ATTR inline ClassSums action_sums_loop(const double* logw, double s,
-                                           const std::uint32_t* parent, const double* count,
-                                           const double* value_sum, std::size_t n) {
-  v4d ws = splat(0.0), ss = splat(0.0), nf = splat(0.0);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d lw = gather(logw, parent + i, len, kNegInfinity);
-    const v4i finite = (v4i)(lw > kNegInfinity);
-    const v4d wp = vexp(lw - s);
-    if constexpr (kUnit) {
-      ws = ws + wp;
-      nf = nf + (v4d)(finite & (v4i)splat(1.0));
-    } else {
-      const v4d c = load_partial(count + i, len, 0.0);
-      ws = ws + wp * c;
-      nf = nf + select(finite, c, splat(0.0));
-    }
-    ss = ss + wp * load_partial(value_sum + i, len, 0.0);
+LBC_INLINE void sums_block(Acc& acc, v4d wp, v4i finite, const double* count,
+                           const double* value_sum, std::size_t len) {
+  if constexpr (kUnit) {
+    acc.ws = acc.ws + wp;
+    acc.nf = acc.nf + (v4d)(finite & (v4i)splat(1.0));
+  } else {
+    const v4d c = load_partial(count, len, 0.0);
+    acc.ws = acc.ws + wp * c;
+    acc.nf = acc.nf + select(finite, c, splat(0.0));
   }
-  return {hsum(ws), hsum(ss), hsum(nf)};
+  acc.ss = acc.ss + wp * load_partial(value_sum, len, 0.0);
+}
+
+template <bool kUnit>
+LBC_INLINE void action_block(Acc& acc, const double* logw, double s, const std::uint32_t* parent,
+                             const double* count, const double* value_sum, std::size_t len) {
+  const v4d lw = gather(logw, parent, len, kNegInfinity);
+  sums_block<kUnit>(acc, vexp(lw - s), (v4i)(lw > kNegInfinity), count, value_sum, len);
+}
+
+template <bool kUnit>
+LBC_ATTR ClassSums action_sums_loop(const double* logw, double s, const std::uint32_t* parent,
+                                    const double* count, const double* value_sum,
+                                    std::size_t n) {
+  Acc acc{splat(0.0), splat(0.0), splat(0.0)};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    action_block<kUnit>(acc, logw, s, parent + i, count + (kUnit ? 0 : i), value_sum + i, 4);
+  if (i < n)
+    action_block<kUnit>(acc, logw, s, parent + i, count + (kUnit ? 0 : i), value_sum + i, n - i);
+  return {hsum(acc.ws), hsum(acc.ss), hsum(acc.nf)};
 }
 
 LBC_ATTR ClassSums action_sums(const double* logw, double shift, const std::uint32_t* parent,
@@ -148,25 +188,23 @@ LBC_ATTR void exp_weights(const double* logw, double shift, std::size_t n, doubl
 }
 
 template <bool kUnit>
-LBC_ATTR inline ClassSums weighted_sums_loop(const double* w, const std::uint32_t* parent,
-                                             const double* count, const double* value_sum,
-                                             std::size_t n) {
-  v4d ws = splat(0.0), ss = splat(0.0), nf = splat(0.0);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d wp = gather(w, parent + i, len, -0.0);
-    const v4i finite = ~((v4i)wp >> 63);  // sign bit clear
-    if constexpr (kUnit) {
-      ws = ws + wp;
-      nf = nf + (v4d)(finite & (v4i)splat(1.0));
-    } else {
-      const v4d c = load_partial(count + i, len, 0.0);
-      ws = ws + wp * c;
-      nf = nf + select(finite, c, splat(0.0));
-    }
-    ss = ss + wp * load_partial(value_sum + i, len, 0.0);
-  }
-  return {hsum(ws), hsum(ss), hsum(nf)};
+LBC_INLINE void weighted_block(Acc& acc, const double* w, const std::uint32_t* parent,
+                               const double* count, const double* value_sum, std::size_t len) {
+  const v4d wp = gather(w, parent, len, -0.0);
+  sums_block<kUnit>(acc, wp, ~((v4i)wp >> 63), count, value_sum, len);  // sign bit clear
+}
+
+template <bool kUnit>
+LBC_ATTR ClassSums weighted_sums_loop(const double* w, const std::uint32_t* parent,
+                                      const double* count, const double* value_sum,
+                                      std::size_t n) {
+  Acc acc{splat(0.0), splat(0.0), splat(0.0)};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    weighted_block<kUnit>(acc, w, parent + i, count + (kUnit ? 0 : i), value_sum + i, 4);
+  if (i < n)
+    weighted_block<kUnit>(acc, w, parent + i, count + (kUnit ? 0 : i), value_sum + i, n - i);
+  return {hsum(acc.ws), hsum(acc.ss), hsum(acc.nf)};
 }
 
 LBC_ATTR ClassSums weighted_sums(const double* w, const std::uint32_t* parent, const double* count,
@@ -198,3 +236,5 @@ LBC_ATTR void exp_no_denormal(const double* x, std::size_t n, double* out) {
 }
 
 }  // namespace LBC_NS
+
+#undef LBC_INLINE
