@@ -177,14 +177,17 @@ LBC_ATTR ClassSums action_sums(const double* logw, double shift, const std::uint
                : action_sums_loop<true>(logw, s, parent, nullptr, value_sum, n);
 }
 
+LBC_INLINE void exp_weights_block(const double* logw, double s, double* w, std::size_t len) {
+  const v4d lw = load_partial(logw, len, kNegInfinity);
+  // -0 marks -inf: adding ±0 to a sum that is never -0 leaves it unchanged.
+  store_partial(w, select((v4i)(lw > kNegInfinity), vexp(lw - s), splat(-0.0)), len);
+}
+
 LBC_ATTR void exp_weights(const double* logw, double shift, std::size_t n, double* w) {
   const double s = shift == kNegInfinity ? 0.0 : shift;
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d lw = load_partial(logw + i, len, kNegInfinity);
-    // -0 marks -inf: adding ±0 to a sum that is never -0 leaves it unchanged.
-    store_partial(w + i, select((v4i)(lw > kNegInfinity), vexp(lw - s), splat(-0.0)), len);
-  }
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) exp_weights_block(logw + i, s, w + i, 4);
+  if (i < n) exp_weights_block(logw + i, s, w + i, n - i);
 }
 
 template <bool kUnit>
