@@ -44,8 +44,7 @@ ParticleBelief initial_belief(const Model& model) {
 
 // Fills the store to `stored` episodes (not measured).
 template <class PlannerT>
-void fill(PlannerT& planner, const ParticleBelief& belief, const Model& model,
-          std::size_t stored) {
+void fill(PlannerT& planner, const ParticleBelief& belief, const Model& model, std::size_t stored) {
   planner.begin(belief, model.max_steps());
   for (std::size_t i = 0; i < stored; ++i) planner.sample_episode();
 }

@@ -251,8 +251,7 @@ void LabecopPlanner::cache_prediction(Node& node, std::uint32_t state) {
 double LabecopPlanner::class_log_density(const Node& node, std::size_t cls,
                                          std::span<const double> o) const {
   constexpr std::size_t lanes = kernels::kPredLanes;
-  const double* p =
-      node.pred.data() + (cls / lanes) * kernels::pred_block(obs_dim_) + cls % lanes;
+  const double* p = node.pred.data() + (cls / lanes) * kernels::pred_block(obs_dim_) + cls % lanes;
   double q = 0.0;
   for (std::size_t k = 0; k < obs_dim_; ++k) {
     const double z = (o[k] - p[lanes * k]) * p[lanes * (obs_dim_ + k)];
@@ -363,11 +362,10 @@ double LabecopPlanner::reweight(std::span<const double> from_logw, const Node& t
   const std::span<double> log_z(batch_logz_.data(), n);
   if (to.pred_ok[0]) {
     for (std::size_t k = 0; k < n; ++k)
-      log_z[k] =
-          to.pred_ok[k]
-              ? class_log_density(to, k, o)
-              : checked_log_density(model_.obs_log_density(stored_state(to.state[k]), action, o),
-                                    model_, action);
+      log_z[k] = to.pred_ok[k] ? class_log_density(to, k, o)
+                               : checked_log_density(
+                                     model_.obs_log_density(stored_state(to.state[k]), action, o),
+                                     model_, action);
   } else {
     if (batch_states_.size() < n * dim_) batch_states_.resize(n * dim_);
     for (std::size_t k = 0; k < n; ++k) {
@@ -537,8 +535,7 @@ void LabecopPlanner::insert_episode(int length, std::uint32_t particle) {
     add_episodes(c, cls, 1.0, d == length ? 1.0 : 0.0, at.value);
     node = child;
   }
-  if (length == 0)
-    ++root_ended_;
+  if (length == 0) ++root_ended_;
   episode_end_.push_back({static_cast<std::uint32_t>(node), cls});
   ++root_entries_;
   const double w0 = std::exp(root_log_w0_[particle]);

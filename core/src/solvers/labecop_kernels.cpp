@@ -37,14 +37,14 @@ struct Table {
   decltype(&portable::weighted_sums) weighted_sums;
 };
 
-constexpr Table kPortable{Isa::portable,         portable::gather_gaussian_logw,
-                          portable::gather_add_logw, portable::action_sums,
-                          portable::ended_sums,      portable::exp_no_denormal,
-                          portable::exp_weights,     portable::weighted_sums};
+constexpr Table kPortable{
+    Isa::portable,         portable::gather_gaussian_logw, portable::gather_add_logw,
+    portable::action_sums, portable::ended_sums,           portable::exp_no_denormal,
+    portable::exp_weights, portable::weighted_sums};
 #ifdef LABECOP_KERNELS_AVX2
-constexpr Table kAvx2{Isa::avx2,           avx2::gather_gaussian_logw, avx2::gather_add_logw,
-                      avx2::action_sums,   avx2::ended_sums,           avx2::exp_no_denormal,
-                      avx2::exp_weights,   avx2::weighted_sums};
+constexpr Table kAvx2{Isa::avx2,         avx2::gather_gaussian_logw, avx2::gather_add_logw,
+                      avx2::action_sums, avx2::ended_sums,           avx2::exp_no_denormal,
+                      avx2::exp_weights, avx2::weighted_sums};
 #endif
 
 bool cpu_has_avx2() {

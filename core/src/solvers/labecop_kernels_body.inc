@@ -96,14 +96,14 @@ LBC_INLINE double gaussian_loop(const double* parent_logw, const std::uint32_t* 
   v4d top = splat(kNegInfinity);
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4) {
-    const v4d lw = gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim,
-                                        o, 4);
+    const v4d lw =
+        gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim, o, 4);
     top = vmax(top, lw);
     store_partial(out + i, lw, 4);
   }
   if (i < n) {
-    const v4d lw = gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim,
-                                        o, n - i);
+    const v4d lw =
+        gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim, o, n - i);
     top = vmax(top, lw);
     store_partial(out + i, lw, n - i);
   }
@@ -159,8 +159,7 @@ LBC_INLINE void action_block(Acc& acc, const double* logw, double s, const std::
 
 template <bool kUnit>
 LBC_ATTR ClassSums action_sums_loop(const double* logw, double s, const std::uint32_t* parent,
-                                    const double* count, const double* value_sum,
-                                    std::size_t n) {
+                                    const double* count, const double* value_sum, std::size_t n) {
   Acc acc{splat(0.0), splat(0.0), splat(0.0)};
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4)
@@ -199,8 +198,7 @@ LBC_INLINE void weighted_block(Acc& acc, const double* w, const std::uint32_t* p
 
 template <bool kUnit>
 LBC_ATTR ClassSums weighted_sums_loop(const double* w, const std::uint32_t* parent,
-                                      const double* count, const double* value_sum,
-                                      std::size_t n) {
+                                      const double* count, const double* value_sum, std::size_t n) {
   Acc acc{splat(0.0), splat(0.0), splat(0.0)};
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4)

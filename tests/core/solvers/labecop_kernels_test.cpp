@@ -103,9 +103,10 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
     out.logw.resize(n);
     out.top = kernels::gather_gaussian_logw(parent_logw.data(), parent.data(), pred.data(), 1, &o,
                                             n, out.logw.data());
-    out.counted =
-        kernels::action_sums(out.logw.data(), out.top, parent.data(), count.data(), value.data(), n);
-    out.unit = kernels::action_sums(out.logw.data(), out.top, parent.data(), nullptr, value.data(), n);
+    out.counted = kernels::action_sums(out.logw.data(), out.top, parent.data(), count.data(),
+                                       value.data(), n);
+    out.unit =
+        kernels::action_sums(out.logw.data(), out.top, parent.data(), nullptr, value.data(), n);
     // The two-pass form: the same bits.
     std::vector<double> w(n);
     kernels::exp_weights(out.logw.data(), out.top, n, w.data());
@@ -118,8 +119,12 @@ TEST(LabecopKernels, Avx2AndSse2PathsAreBitIdentical) {
   const Out a = run(kernels::Isa::avx2), b = run(kernels::Isa::portable);
   EXPECT_EQ(a.logw, b.logw);
   EXPECT_EQ(a.top, b.top);
-  for (const auto& [x, y] : {std::pair{a.counted, b.counted}, {a.unit, b.unit}, {a.end, b.end},
-                             {a.counted, a.counted2}, {a.unit, a.unit2}, {a.counted, b.counted2}}) {
+  for (const auto& [x, y] : {std::pair{a.counted, b.counted},
+                             {a.unit, b.unit},
+                             {a.end, b.end},
+                             {a.counted, a.counted2},
+                             {a.unit, a.unit2},
+                             {a.counted, b.counted2}}) {
     EXPECT_EQ(x.wsum, y.wsum);
     EXPECT_EQ(x.ssum, y.ssum);
     EXPECT_EQ(x.finite, y.finite);

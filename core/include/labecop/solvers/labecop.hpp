@@ -133,8 +133,8 @@ class LabecopPlanner final : public Planner {
   };
   // The new episode's record at one depth, reused between episodes; buffers only grow.
   struct DepthScratch {
-    std::vector<double> logw;  // per class of the current node, -inf once negligible
-    std::size_t n = 0;         // classes of the node (logw only grows, so it may be longer)
+    std::vector<double> logw;    // per class of the current node, -inf once negligible
+    std::size_t n = 0;           // classes of the node (logw only grows, so it may be longer)
     std::vector<double> weight;  // exp(logw - shift), when compute_stats needs it per class
     BeliefStats stats;
     double shift = 0.0;  // max of logw
