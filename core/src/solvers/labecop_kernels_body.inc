@@ -70,26 +70,52 @@ LBC_ATTR inline v4d vexp(v4d x) {
   return select(below, splat(0.0), p * (v4d)exponent);
 }
 
+#define LBC_INLINE LBC_ATTR __attribute__((always_inline)) inline
+
+// One block of four classes (len < 4 only for the last): kDim = obs_dim, or 0 if not fixed.
+template <std::size_t kDim>
+LBC_INLINE v4d gaussian_block(const double* parent_logw, const std::uint32_t* parent,
+                              const double* p, std::size_t obs_dim, const double* o,
+                              std::size_t len) {
+  const std::size_t d = kDim ? kDim : obs_dim;
+  v4d q = splat(0.0);
+  for (std::size_t k = 0; k < d; ++k) {
+    const v4d z = (o[k] - load(p + 4 * k)) * load(p + 4 * (d + k));
+    q = q + z * z;
+  }
+  // Lanes past n are padding (finite, see kernels.hpp) and get -inf from the gather.
+  return gather(parent_logw, parent, len, kNegInfinity) + (load(p + 8 * d) - 0.5 * q);
+}
+
+template <std::size_t kDim>
+LBC_INLINE double gaussian_loop(const double* parent_logw, const std::uint32_t* parent,
+                                const double* pred, std::size_t obs_dim, const double* o,
+                                std::size_t n, double* out) {
+  // Blocks of four classes: obs_dim vectors of means, obs_dim of 1/sd, one of log-norms.
+  const std::size_t block = 4 * (2 * (kDim ? kDim : obs_dim) + 1);
+  v4d top = splat(kNegInfinity);
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const v4d lw =
+        gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim, o, 4);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, 4);
+  }
+  if (i < n) {
+    const v4d lw =
+        gaussian_block<kDim>(parent_logw, parent + i, pred + (i / 4) * block, obs_dim, o, n - i);
+    top = vmax(top, lw);
+    store_partial(out + i, lw, n - i);
+  }
+  return hmax(top);
+}
+
 LBC_ATTR double gather_gaussian_logw(const double* parent_logw, const std::uint32_t* parent,
                                      const double* pred, std::size_t obs_dim, const double* o,
                                      std::size_t n, double* out) {
-  const std::size_t stride = 2 * obs_dim + 1;
-  v4d top = splat(kNegInfinity);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const double* p = pred + i * stride;
-    v4d q = splat(0.0);
-    for (std::size_t k = 0; k < obs_dim; ++k) {
-      const v4d z = (o[k] - load_strided(p + k, stride, len, 0.0)) *
-                    load_strided(p + obs_dim + k, stride, len, 0.0);
-      q = q + z * z;
-    }
-    const v4d norm = load_strided(p + 2 * obs_dim, stride, len, 0.0);
-    const v4d lw = gather(parent_logw, parent + i, len, kNegInfinity) + (norm - 0.5 * q);
-    top = vmax(top, lw);
-    store_partial(out + i, lw, len);
-  }
-  return hmax(top);
+  if (obs_dim == 1) return gaussian_loop<1>(parent_logw, parent, pred, 1, o, n, out);
+  if (obs_dim == 2) return gaussian_loop<2>(parent_logw, parent, pred, 2, o, n, out);
+  return gaussian_loop<0>(parent_logw, parent, pred, obs_dim, o, n, out);
 }
 
 LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* parent,
@@ -105,34 +131,102 @@ LBC_ATTR double gather_add_logw(const double* parent_logw, const std::uint32_t* 
   return hmax(top);
 }
 
-LBC_ATTR WeightTotals exp_weights(const double* logw, double shift, const double* count,
-                                  const double* ended, std::size_t n, double* w) {
-  const double s = shift == kNegInfinity ? 0.0 : shift;
-  v4d wtot = splat(0.0), nplus = splat(0.0);
-  for (std::size_t i = 0; i < n; i += 4) {
-    const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d lw = load_partial(logw + i, len, kNegInfinity);
-    const v4d c = load_partial(count + i, len, 0.0);
-    const v4d wi = vexp(lw - s);
-    wtot = wtot + wi * c;
-    const v4d counted = ended ? c - load_partial(ended + i, len, 0.0) : c;
-    nplus = nplus + select((v4i)(lw > kNegInfinity), counted, splat(0.0));
-    store_partial(w + i, wi, len);
+// One block of action_sums / weighted_sums; kUnit: every count is 1, so it is not read.
+// w · 1 = w and Σ 1 over finite entries equal the sums with the counts exactly.
+struct Acc {
+  v4d ws, ss, nf;
+};
+template <bool kUnit>
+LBC_INLINE void sums_block(Acc& acc, v4d wp, v4i finite, const double* count,
+                           const double* value_sum, std::size_t len) {
+  if constexpr (kUnit) {
+    acc.ws = acc.ws + wp;
+    acc.nf = acc.nf + (v4d)(finite & (v4i)splat(1.0));
+  } else {
+    const v4d c = load_partial(count, len, 0.0);
+    acc.ws = acc.ws + wp * c;
+    acc.nf = acc.nf + select(finite, c, splat(0.0));
   }
-  return {hsum(wtot), hsum(nplus)};
+  acc.ss = acc.ss + wp * load_partial(value_sum, len, 0.0);
 }
 
-LBC_ATTR void action_sums(const double* w, const std::uint32_t* parent, const double* count,
-                          const double* value_sum, std::size_t n, double& wsum, double& ssum) {
-  v4d ws = splat(0.0), ss = splat(0.0);
+template <bool kUnit>
+LBC_INLINE void action_block(Acc& acc, const double* logw, double s, const std::uint32_t* parent,
+                             const double* count, const double* value_sum, std::size_t len) {
+  const v4d lw = gather(logw, parent, len, kNegInfinity);
+  sums_block<kUnit>(acc, vexp(lw - s), (v4i)(lw > kNegInfinity), count, value_sum, len);
+}
+
+template <bool kUnit>
+LBC_ATTR ClassSums action_sums_loop(const double* logw, double s, const std::uint32_t* parent,
+                                    const double* count, const double* value_sum, std::size_t n) {
+  Acc acc{splat(0.0), splat(0.0), splat(0.0)};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    action_block<kUnit>(acc, logw, s, parent + i, count + (kUnit ? 0 : i), value_sum + i, 4);
+  if (i < n)
+    action_block<kUnit>(acc, logw, s, parent + i, count + (kUnit ? 0 : i), value_sum + i, n - i);
+  return {hsum(acc.ws), hsum(acc.ss), hsum(acc.nf)};
+}
+
+LBC_ATTR ClassSums action_sums(const double* logw, double shift, const std::uint32_t* parent,
+                               const double* count, const double* value_sum, std::size_t n) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  return count ? action_sums_loop<false>(logw, s, parent, count, value_sum, n)
+               : action_sums_loop<true>(logw, s, parent, nullptr, value_sum, n);
+}
+
+LBC_INLINE void exp_weights_block(const double* logw, double s, double* w, std::size_t len) {
+  const v4d lw = load_partial(logw, len, kNegInfinity);
+  // -0 marks -inf: adding ±0 to a sum that is never -0 leaves it unchanged.
+  store_partial(w, select((v4i)(lw > kNegInfinity), vexp(lw - s), splat(-0.0)), len);
+}
+
+LBC_ATTR void exp_weights(const double* logw, double shift, std::size_t n, double* w) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) exp_weights_block(logw + i, s, w + i, 4);
+  if (i < n) exp_weights_block(logw + i, s, w + i, n - i);
+}
+
+template <bool kUnit>
+LBC_INLINE void weighted_block(Acc& acc, const double* w, const std::uint32_t* parent,
+                               const double* count, const double* value_sum, std::size_t len) {
+  const v4d wp = gather(w, parent, len, -0.0);
+  sums_block<kUnit>(acc, wp, ~((v4i)wp >> 63), count, value_sum, len);  // sign bit clear
+}
+
+template <bool kUnit>
+LBC_ATTR ClassSums weighted_sums_loop(const double* w, const std::uint32_t* parent,
+                                      const double* count, const double* value_sum, std::size_t n) {
+  Acc acc{splat(0.0), splat(0.0), splat(0.0)};
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4)
+    weighted_block<kUnit>(acc, w, parent + i, count + (kUnit ? 0 : i), value_sum + i, 4);
+  if (i < n)
+    weighted_block<kUnit>(acc, w, parent + i, count + (kUnit ? 0 : i), value_sum + i, n - i);
+  return {hsum(acc.ws), hsum(acc.ss), hsum(acc.nf)};
+}
+
+LBC_ATTR ClassSums weighted_sums(const double* w, const std::uint32_t* parent, const double* count,
+                                 const double* value_sum, std::size_t n) {
+  return count ? weighted_sums_loop<false>(w, parent, count, value_sum, n)
+               : weighted_sums_loop<true>(w, parent, nullptr, value_sum, n);
+}
+
+LBC_ATTR ClassSums ended_sums(const double* logw, double shift, const std::uint32_t* cls,
+                              const double* ended, std::size_t n) {
+  const double s = shift == kNegInfinity ? 0.0 : shift;
+  v4d ws = splat(0.0), nf = splat(0.0);
   for (std::size_t i = 0; i < n; i += 4) {
     const std::size_t len = std::min<std::size_t>(4, n - i);
-    const v4d wp = gather(w, parent + i, len, 0.0);
-    ws = ws + wp * load_partial(count + i, len, 0.0);
-    ss = ss + wp * load_partial(value_sum + i, len, 0.0);
+    const v4d lw = gather(logw, cls + i, len, kNegInfinity);
+    const v4d wp = vexp(lw - s);
+    const v4d e = gather(ended, cls + i, len, 0.0);
+    ws = ws + wp * e;
+    nf = nf + select((v4i)(lw > kNegInfinity), e, splat(0.0));
   }
-  wsum = hsum(ws);
-  ssum = hsum(ss);
+  return {hsum(ws), 0.0, hsum(nf)};
 }
 
 LBC_ATTR void exp_no_denormal(const double* x, std::size_t n, double* out) {
@@ -143,3 +237,5 @@ LBC_ATTR void exp_no_denormal(const double* x, std::size_t n, double* out) {
 }
 
 }  // namespace LBC_NS
+
+#undef LBC_INLINE
