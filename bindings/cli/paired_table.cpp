@@ -43,6 +43,12 @@ void print_paired_table(const std::string& paired_json) {
     (cell++)->cells.push_back(fixed(number(p, "std"), 3));
   }
   std::printf("\npaired differences over common runs (same seeds)\n");
+  // Pairs without a common finished run are left out (docs/results.md
+  // "Intervals"); a bare header would look like a printing failure.
+  if (pairs.empty()) {
+    std::printf("no pair of solver entries has a common finished run\n");
+    return;
+  }
   print_columns(std::move(columns), pairs.size());
 }
 

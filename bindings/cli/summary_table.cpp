@@ -30,6 +30,21 @@ void print_model_line(const lbc_experiment* e) {
   }
 }
 
+constexpr const char* kNoRuns = "no runs";
+
+// One line under the table for each row without a finished run, saying why
+// its cells are empty.
+void print_no_run_notes(const std::vector<lbc_result_row>& rows) {
+  for (const auto& r : rows) {
+    if (r.runs > 0) continue;
+    const std::string where = r.point[0] ? fmt::format(" at {}", r.point) : std::string();
+    std::printf(
+        "%s: %s%s has no finished run (%lld failed): no mean, interval or steps; the "
+        "failed run records' \"error\" says why\n",
+        kNoRuns, r.solver, where.c_str(), static_cast<long long>(r.failed));
+  }
+}
+
 std::vector<Column> summary_columns(const std::vector<lbc_result_row>& rows) {
   const bool sweep = std::any_of(rows.begin(), rows.end(), [](auto& r) { return r.point[0]; });
   const bool failures = std::any_of(rows.begin(), rows.end(), [](auto& r) { return r.failed; });
@@ -50,7 +65,10 @@ std::vector<Column> summary_columns(const std::vector<lbc_result_row>& rows) {
     (cell++)->cells.push_back(r.solver);
     (cell++)->cells.push_back(fmt::format("{}", r.runs));
     if (failures) (cell++)->cells.push_back(fmt::format("{}", r.failed));
-    (cell++)->cells.push_back(fixed(r.mean, 3) + " ± " + fixed(r.ci95, 3));
+    // A row without a finished run has no mean: "- ± -" would read as a
+    // number that failed to print (docs/results.md "Intervals").
+    (cell++)->cells.push_back(r.runs == 0 ? std::string(kNoRuns)
+                                          : fixed(r.mean, 3) + " ± " + fixed(r.ci95, 3));
     // The standard error from the row's own n and std (lbc_result_row has no se).
     (cell++)->cells.push_back(fixed(r.std / std::sqrt(static_cast<double>(r.runs)), 3));
     (cell++)->cells.push_back(fixed(r.std, 3));
@@ -89,6 +107,7 @@ void print_columns(std::vector<Column> columns, std::size_t n_rows) {
 void print_summary_table(const lbc_experiment* e, const std::vector<lbc_result_row>& rows) {
   print_model_line(e);
   print_columns(summary_columns(rows), rows.size());
+  print_no_run_notes(rows);
 }
 
 }  // namespace cli

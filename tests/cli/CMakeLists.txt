@@ -24,7 +24,8 @@ endif()
 # Shards (the GNU parallel recipe of docs/cluster.md), summarize and paired
 # comparisons.
 if(Python3_Interpreter_FOUND AND TARGET labecop-cli)
-  foreach(case parallel_recipe share_options summarize_checks paired_hand_made)
+  foreach(case parallel_recipe share_options summarize_checks paired_hand_made
+               summarize_no_runs)
     add_test(NAME cli_shards_${case}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_shards_test.py
                      $<TARGET_FILE:labecop-cli> ${CMAKE_SOURCE_DIR} ${case})

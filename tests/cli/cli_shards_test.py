@@ -233,6 +233,48 @@ def case_paired_hand_made():
     require(len(json.loads(p.stdout)["paired"]) == 1, "run --paired", p)
 
 
+
+def case_summarize_no_runs():
+    # Every run of b failed: its table row says "no runs" with a note under
+    # the table; JSON and CSV keep their fields, with null / empty numbers
+    # (docs/results.md "Intervals").
+    toml = write("two.toml", SWEEP.split("[[sweep]]")[0].replace("runs = 7", "runs = 4"))
+    path = os.path.join(TMP, "no_runs.jsonl")
+    run(toml, "--out", path, "--format", "json", expect=0)
+    lines = []
+    with open(path) as f:
+        for line in f:
+            r = json.loads(line)
+            if r["type"] == "summary":
+                continue
+            if r["type"] == "run" and r["solver"] == "b":
+                r["terminal_reason"], r["error"] = "error", "hand-made failure"
+            lines.append(json.dumps(r) + "\n")
+    with open(path, "w") as f:
+        f.writelines(lines)
+    p = run("summarize", path, "--paired", "--format", "table", expect=0)
+    table, paired = p.stdout.split("paired differences")
+    table = table.splitlines()
+    [row_a] = [line for line in table if line.split()[:1] == ["a"]]
+    [row_b] = [line for line in table if line.split()[:1] == ["b"]]
+    require(" ± " in row_a and "no runs" not in row_a, "a's row has its interval", p)
+    require(row_b.split()[:3] == ["b", "0", "4"] and "no runs" in row_b and "±" not in row_b,
+            "b's row: 0 runs, 4 failed, no runs", p)
+    require('no runs: b has no finished run (4 failed): no mean, interval or steps; the failed '
+            'run records\' "error" says why' in table, "the note under the table", p)
+    require(not any(line.startswith("no runs: a") for line in table), "no note for a", p)
+    require(paired.splitlines()[1:] == ["no pair of solver entries has a common finished run"],
+            "the paired table says why it is empty", p)
+    j = json.loads(run("summarize", path, "--paired", "--format", "json", expect=0).stdout)
+    b = j["results"][1]
+    require(b["solver"] == "b" and b["runs"] == 0 and b["failed"] == 4, "b in JSON", p)
+    require(all(b[k] is None for k in ("mean", "ci95", "std", "se", "mean_steps")),
+            f"b's numbers are null in JSON: {b}")
+    require(j["paired"] == [], f"a pair without common runs is left out: {j['paired']}")
+    csv = run("summarize", path, "--format", "csv", expect=0).stdout.splitlines()
+    require(csv[2].startswith(",b,labecop,0,4,,,,"), f"b in CSV: {csv}")
+
+
 CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
 if CASE not in CASES:
     sys.exit(f"unknown case {CASE}; cases: {', '.join(CASES)}")

@@ -1,5 +1,9 @@
 """Model.from_python: a Python class as a model, planned by every solver, its failures."""
+import json
 import math
+import os
+import subprocess
+import tempfile
 import unittest
 
 import labecop
@@ -195,6 +199,33 @@ class HostExperimentTest(unittest.TestCase):
         self.assertEqual(len(one), 8)
         self.assertEqual(self.runs_of(one), self.runs_of(two))
         self.assertEqual(self.runs_of(one), self.runs_of(native))
+
+    def test_summarize_reads_a_host_model_file(self):
+        # labecop-cli binds no host model, and needs none: summarize only
+        # reads the records and compares the files' stored fingerprints
+        # (docs/cluster.md "Merging").
+        model = labecop.Model.from_python(BatchedLightDark1D())
+        cli = os.environ["LABECOP_CLI"]
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "host.jsonl")
+            result = labecop.run_experiment(HOST_EXPERIMENT, models={"ld": model}, out=path)
+            p = subprocess.run([cli, "summarize", path, "--format", "json"], capture_output=True,
+                               text=True, timeout=60)
+            self.assertEqual((p.returncode, p.stderr), (0, ""))
+            self.assertEqual(json.loads(p.stdout), result.summary)
+            self.assertEqual(result.summary["model"], "ld")
+            p = subprocess.run([cli, "summarize", path, "--format", "table"], capture_output=True,
+                               text=True, timeout=60)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertTrue(p.stdout.startswith("model ld · seed 7\n"), p.stdout)
+            # Another configuration on the same host model is still refused.
+            other = os.path.join(tmp, "other.jsonl")
+            labecop.run_experiment(HOST_EXPERIMENT, models={"ld": model}, out=other, seed=8)
+            p = subprocess.run([cli, "summarize", path, other], capture_output=True, text=True,
+                               timeout=60)
+            self.assertEqual(p.returncode, 1)
+            self.assertIn(f"'{other}' was written by a different configuration than '{path}'",
+                          p.stderr)
 
     def test_a_failing_run_fails_alone(self):
         failed_by_threads = []

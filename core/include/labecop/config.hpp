@@ -135,6 +135,11 @@ struct ConfigInput {
   std::string path;                 // the TOML file (also what errors cite)
   std::optional<std::string> text;  // its contents; read from `path` when absent
   std::vector<Override> overrides;  // applied in order
+  // The plan will only summarise result records, never build the model
+  // (merge_result_files): a [model] host name need not be bound and a script
+  // need not exist, since the files' fingerprints, not the model, say which
+  // configuration wrote them (docs/cluster.md "Merging").
+  bool records_only = false;
 };
 
 struct ConfigCheck {

@@ -50,7 +50,8 @@ ConfigCheck check_experiment(const Registry& registry, const ConfigInput& input,
   for (const auto& o : input.overrides) apply_override(root, o, diags);
   const std::vector<SweepSpec> sweeps = extract_sweeps(root, diags);
 
-  Validator validator(registry, diags, input.path, base_dir_of(input.path), Loc{file, 1, 1, {}});
+  Validator validator(registry, diags, input.path, base_dir_of(input.path), Loc{file, 1, 1, {}},
+                      input.records_only);
   ExperimentPlan plan;
   ValidatedPoint base = validator.validate(root);
   plan.base = base.config;

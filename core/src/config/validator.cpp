@@ -91,12 +91,13 @@ std::vector<std::string> keys_at(const ParamTable& specs, const std::vector<std:
 }  // namespace
 
 Validator::Validator(const Registry& registry, Diags& diags, std::string source, fs::path base_dir,
-                     Loc file_start)
+                     Loc file_start, bool records_only)
     : registry_(registry),
       diags_(diags),
       source_(std::move(source)),
       base_dir_(std::move(base_dir)),
-      file_start_(std::move(file_start)) {}
+      file_start_(std::move(file_start)),
+      records_only_(records_only) {}
 
 // ---- the document and its fixed sections ---------------------------------------
 
@@ -379,7 +380,7 @@ void Validator::validate_host_model(const CEntry& host, bool has_other_keys,
                "[model] with host = \"...\" takes no other key (scenario, script, "
                "params or script options)");
   const std::vector<std::string> bound = registry_.host_model_names();
-  if (!registry_.find_host_model(*name)) {
+  if (!records_only_ && !registry_.find_host_model(*name)) {
     diags_.add(host.value.loc, "unknown host model '" + *name + "' (" +
                                    (bound.empty() ? std::string("no host model is bound; the "
                                                                 "program binds them by name")
@@ -400,6 +401,7 @@ void Validator::resolve_script(const CEntry& script, ExperimentConfig& out) {
   p = p.lexically_normal();
   out.model_name = *path;
   out.model.script_path = p.string();
+  if (records_only_) return;
   if (!registry_.script_loader()) {
     diags_.add(script.value.loc, "this build of labecop has no script models (built without Lua)");
   } else {

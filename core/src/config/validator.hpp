@@ -23,7 +23,7 @@ struct ValidatedPoint {
 class Validator {
  public:
   Validator(const Registry& registry, Diags& diags, std::string source,
-            std::filesystem::path base_dir, Loc file_start);
+            std::filesystem::path base_dir, Loc file_start, bool records_only = false);
 
   // The whole document; every problem goes to the diagnostics.
   ValidatedPoint validate(const CNode& root);
@@ -66,6 +66,7 @@ class Validator {
   std::string source_;
   std::filesystem::path base_dir_;
   Loc file_start_;
+  bool records_only_;  // ConfigInput::records_only: the model is never built
 };
 
 }  // namespace labecop::config_detail

@@ -135,8 +135,10 @@ MergedResults merge_result_files(const Registry& registry, const std::vector<std
   std::vector<Override> runs;
   if (all.runs_planned > 0)
     runs.push_back(Override{"experiment.runs", ConfigValue(all.runs_planned), "runs"});
-  out.plan =
-      load_experiment(registry, ConfigInput{all.first_path, all.first.effective_config, runs});
+  // Only the records are summarised: the model (a host model of the program
+  // that wrote the files, a script elsewhere) is never needed.
+  out.plan = load_experiment(registry,
+                             ConfigInput{all.first_path, all.first.effective_config, runs, true});
   out.plan.base.model_name = all.first.model;
   if (const std::size_t foreign = attach_to_plan(out.plan, all.runs); foreign > 0)
     out.warnings.push_back(std::to_string(foreign) +
