@@ -2,7 +2,8 @@
    problem as C callbacks plans exactly as the native scenario under all five
    solvers, an experiment over it gives the same runs at 1 and 2 threads (with
    one payload per instance and with a shared one), and failing callbacks
-   become LBC_EMODEL errors naming the callback while other runs finish. */
+   become LBC_EMODEL errors naming the callback while other runs finish; the
+   result file of a host model is summarised with no model bound. */
 #include <labecop/labecop.h>
 
 #include <math.h>
@@ -266,6 +267,46 @@ static void test_experiment_native(void) {
   lbc_model_free(host);
   remove("callback_test_host.jsonl");
   remove("callback_test_native.jsonl");
+}
+
+/* lbc_experiment_open_results summarises a host model's result file with no
+   model bound (docs/cluster.md "Merging"): it only reads the records. */
+static void test_open_results_without_model(void) {
+  light_dark_payload payload;
+  run_row rows[16];
+  lbc_experiment* e = NULL;
+  lbc_result_row row;
+  size_t count = 0;
+  char summary[4096];
+  const char* path = "callback_test_open.jsonl";
+  light_dark_payload_init(&payload);
+  lbc_model* host = make_light_dark(&payload, 1, 1);
+  if (!host) return;
+  CHECK_OK(run_experiment(kExperiment, host, 1, path));
+  lbc_model_free(host);
+  const int n = read_runs(path, rows, 16);
+  CHECK(n == 8);
+  CHECK_OK(lbc_experiment_open_results(&e, &path, 1));
+  if (!e) return;
+  CHECK_OK(lbc_experiment_result_count(e, &count));
+  CHECK(count == 2);
+  for (size_t i = 0; i < count && i < 2; ++i) {
+    double sum = 0.0;
+    int k = 0;
+    CHECK_OK(lbc_result_row_init(&row, sizeof row));
+    CHECK_OK(lbc_experiment_result(e, i, &row));
+    for (int j = 0; j < n; ++j)
+      if (strcmp(rows[j].solver, row.solver) == 0) {
+        sum += rows[j].discounted;
+        ++k;
+      }
+    CHECK(row.runs == 4 && row.failed == 0 && k == 4 && fabs(row.mean - sum / 4) < 1e-12);
+  }
+  CHECK_OK(lbc_experiment_summary_json(e, summary, sizeof summary, NULL));
+  CHECK(strstr(summary, "\"model\":\"ld\"") != NULL);
+  CHECK_STATUS(lbc_experiment_run(e, NULL, NULL), LBC_EINVAL);
+  lbc_experiment_free(e);
+  remove(path);
 }
 
 /* An unknown host name is a configuration error that lists the bound names. */
@@ -554,6 +595,7 @@ int main(void) {
   test_experiment_threads(0);
   test_experiment_threads(1);
   test_experiment_native();
+  test_open_results_without_model();
   test_unknown_host();
   test_bad_tables();
   test_failing_callbacks();

@@ -13,7 +13,8 @@ endif()
 # Lua models through the CLI: check calls each function, runs match the
 # native LightDark1D, failures name the script line.
 if(Python3_Interpreter_FOUND AND TARGET labecop-cli AND LABECOP_WITH_LUA)
-  foreach(case lua_check lua_run_same_as_native lua_run_failure)
+  foreach(case lua_check lua_run_same_as_native lua_run_failure
+               lua_summarize_moved_script)
     add_test(NAME cli_${case}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_lua_test.py
                      $<TARGET_FILE:labecop-cli> ${CMAKE_SOURCE_DIR} ${case})

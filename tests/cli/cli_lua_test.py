@@ -119,6 +119,25 @@ def case_lua_run_failure():
     require(r["failed"] == 4 and r["runs"] == 0, "every run failed and was counted", p)
     require("late.lua:4: broken at two" in p.stderr, "the failure names the script line", p)
     require("stack traceback" in p.stderr, "with a traceback", p)
+    # run's table says so instead of "- ± -" (docs/results.md "Intervals").
+    p = run(toml, "--format", "table", expect=1)
+    [row] = [line for line in p.stdout.splitlines() if line.split()[:1] == ["labecop"]]
+    require(row.split()[:3] == ["labecop", "0", "4"] and "no runs" in row, "the table row", p)
+    require('no runs: labecop has no finished run (4 failed): no mean, interval or steps; the '
+            'failed run records\' "error" says why\n' in p.stdout, "the note under it", p)
+
+
+def case_lua_summarize_moved_script():
+    # summarize only reads the records: the script may be gone (docs/cluster.md "Merging").
+    shutil.copy(os.path.join(EXAMPLES, "light_dark_1d.lua"), os.path.join(TMP, "moved.lua"))
+    toml = write("moved.toml", EXPERIMENT.format(model='script = "moved.lua"'))
+    out = os.path.join(TMP, "moved.jsonl")
+    ran = json.loads(run(toml, "--format", "json", "--out", out, expect=0).stdout)
+    os.remove(os.path.join(TMP, "moved.lua"))
+    p = run("summarize", out, "--format", "json", expect=0)
+    require(json.loads(p.stdout) == ran and p.stderr == "", "the summary without the script", p)
+    p = run(toml, "--out", "", expect=1)
+    require("script 'moved.lua' not found" in p.stderr, "run still needs it", p)
 
 
 CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
