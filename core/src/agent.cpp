@@ -8,24 +8,27 @@
 namespace labecop {
 
 Agent::Agent(const Model& model, Planner& planner, std::uint64_t filter_seed, int horizon,
-             double max_proposal_factor)
+             double max_proposal_factor, int rejuvenation_moves)
     : model_(&model),
       planner_(&planner),
       horizon_(horizon > 0 ? horizon : model.max_steps()),
       max_proposal_factor_(max_proposal_factor),
+      rejuvenation_moves_(rejuvenation_moves),
       filter_rng_(filter_seed),
       belief_(model.state_dim()) {}
 
 // The references bind to the heap objects, which moving the owners in does not move.
 Agent::Agent(std::unique_ptr<Model> model, std::unique_ptr<Planner> planner,
-             std::uint64_t filter_seed, int horizon, double max_proposal_factor)
-    : Agent(*model, *planner, filter_seed, horizon, max_proposal_factor) {
+             std::uint64_t filter_seed, int horizon, double max_proposal_factor,
+             int rejuvenation_moves)
+    : Agent(*model, *planner, filter_seed, horizon, max_proposal_factor, rejuvenation_moves) {
   owned_model_ = std::move(model);
   owned_planner_ = std::move(planner);
 }
 
 void Agent::make_filter(std::size_t particles) {
-  filter_.emplace(*model_, SirFilter::Options{particles, max_proposal_factor_});
+  filter_.emplace(*model_,
+                  SirFilter::Options{particles, max_proposal_factor_, rejuvenation_moves_});
 }
 
 void Agent::reset(std::size_t particles) {
@@ -53,6 +56,7 @@ void Agent::reset(std::size_t particles, std::unique_ptr<Model> model,
 
 void Agent::set_belief(ParticleBelief belief) {
   if (!filter_) make_filter(belief.size());
+  filter_->forget_history();
   belief_ = std::move(belief);
   has_belief_ = true;
 }

@@ -92,11 +92,14 @@ void systematic_resample(std::span<const double> log_weights, std::size_t n, Rng
 SirFilter::SirFilter(const Model& model, Options options)
     : model_(model),
       consistent_states_(model.find<ConsistentStateSampler>()),
+      rejuvenation_(model.find<BeliefRejuvenation>()),
       stochastic_transitions_(model.find<DeterministicTransitions>() == nullptr),
       options_(options),
       proposed_(model.state_dim()) {
   if (options_.num_particles == 0)
     throw Error(ErrorCode::invalid, "the particle filter needs at least one particle");
+  if (options_.rejuvenation_moves < 0)
+    throw Error(ErrorCode::invalid, "the particle filter's rejuvenation_moves must be >= 0");
   next_state_.resize(static_cast<std::size_t>(model.state_dim()));
   obs_scratch_.resize(static_cast<std::size_t>(model.obs_dim()));
 }
@@ -116,6 +119,8 @@ SirReport SirFilter::update(ParticleBelief& belief, int action, std::span<const 
                             bool real_terminal, Rng& rng) {
   SirReport report;
   if (belief.empty()) throw Error(ErrorCode::invalid, "SIR update of an empty belief");
+  actions_.push_back(action);
+  observations_.insert(observations_.end(), o.begin(), o.end());
   const std::size_t n = options_.num_particles;
   const auto max_proposals =
       static_cast<std::size_t>(std::ceil(options_.max_proposal_factor * static_cast<double>(n)));
@@ -172,7 +177,21 @@ SirReport SirFilter::update(ParticleBelief& belief, int action, std::span<const 
   next.reserve(n);
   for (std::size_t idx : indices_) next.push_back(proposed_.state(idx));
   belief = std::move(next);
+  // Only a resampling that duplicated particles (some died or the weights
+  // differ) loses distinct values; an identity resampling leaves nothing to
+  // restore, and skipping the kernel there keeps it exact (it is invariant).
+  if (rejuvenation_ && options_.rejuvenation_moves > 0 && history_known_ &&
+      (report.survivors < n || proposed_.is_weighted())) {
+    rejuvenation_->rejuvenate(belief, actions_, observations_, options_.rejuvenation_moves, rng);
+    report.rejuvenated = true;
+  }
   return report;
+}
+
+void SirFilter::forget_history() {
+  history_known_ = false;
+  actions_.clear();
+  observations_.clear();
 }
 
 }  // namespace labecop

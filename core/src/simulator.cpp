@@ -44,7 +44,8 @@ RunResult simulate_run(const Model& world, const Model& agent_model, Planner& pl
   double plan_time = 0.0, discount = 1.0;
 
   try {
-    Agent agent(agent_model, planner, seeds.filter, max_steps, options.max_proposal_factor);
+    Agent agent(agent_model, planner, seeds.filter, max_steps, options.max_proposal_factor,
+                options.rejuvenation_moves);
     agent.reset(options.particles);
     world.sample_initial_state(world_rng, state);
     result.terminal_reason = "max_steps";

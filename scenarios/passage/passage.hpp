@@ -29,7 +29,8 @@ class Passage final : public Model,
                       public DespotUpperBound,
                       public ParticleLowerBound,
                       public DefaultPolicy,
-                      public StatePolicy {
+                      public StatePolicy,
+                      public BeliefRejuvenation {
  public:
   static constexpr int kForward = 0, kLeft = 1, kRight = 2, kScan = 3, kBackward = 4;
   static constexpr double kAlive = 0.0, kCollided = 1.0, kGoal = 2.0;
@@ -76,6 +77,21 @@ class Passage final : public Model,
   int state_policy_action(std::span<const double> s) const override;
   int default_policy_action(std::span<const double> states,
                             std::span<const double> weights) const override;
+
+  // Resample-move of the obstacle centres (rejuvenation.cpp): `moves` MH
+  // steps per obstacle of every live particle, invariant for the exact
+  // posterior given the run's history from the known start.
+  void rejuvenate(ParticleBelief& belief, std::span<const int> actions,
+                  std::span<const double> observations, int moves, Rng& rng) const override;
+  // The factor of that posterior for obstacle i at (ox, oy), in logs up to a
+  // constant (-inf outside its support), after replay_history.
+  struct RejuvenationScratch {
+    std::vector<double> scan_x, scan_y, scan_obs;  // robot position and readings per SCAN
+    std::vector<passage::Box> moves;               // swept boxes of the survived moves
+  };
+  void replay_history(std::span<const int> actions, std::span<const double> observations,
+                      RejuvenationScratch& history) const;
+  double obstacle_log_target(int i, double ox, double oy, const RejuvenationScratch& history) const;
 
   const PassageConfig& config() const { return config_; }
   int num_obstacles() const { return num_obstacles_; }
@@ -162,6 +178,7 @@ class Passage final : public Model,
   passage::LaneValues lane_values_;
   // Scratch of fully_observed_value (one thread uses a model at a time).
   mutable std::vector<int> bfs_distance_, bfs_queue_;
+  mutable RejuvenationScratch rejuvenation_scratch_;  // of rejuvenate, buffers only grow
 };
 
 ScenarioInfo passage_info();

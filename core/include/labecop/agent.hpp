@@ -24,11 +24,13 @@ class Agent {
   // for the agent's lifetime. The filter draws from its own stream seeded with
   // `filter_seed` (RunSeeds::filter of a run). `horizon` is the step limit
   // that plan() counts the steps left from (0: the model's max_steps()).
+  // `rejuvenation_moves` is SirFilter::Options::rejuvenation_moves.
   Agent(const Model& model, Planner& planner, std::uint64_t filter_seed, int horizon = 0,
-        double max_proposal_factor = kDefaultMaxProposalFactor);
+        double max_proposal_factor = kDefaultMaxProposalFactor, int rejuvenation_moves = 0);
   // As above, owning the model instance and the planner built on it.
   Agent(std::unique_ptr<Model> model, std::unique_ptr<Planner> planner, std::uint64_t filter_seed,
-        int horizon = 0, double max_proposal_factor = kDefaultMaxProposalFactor);
+        int horizon = 0, double max_proposal_factor = kDefaultMaxProposalFactor,
+        int rejuvenation_moves = 0);
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
 
@@ -41,7 +43,9 @@ class Agent {
   void reset(std::size_t particles, std::unique_ptr<Model> model, std::unique_ptr<Planner> planner);
 
   // Replaces the belief (the planner is not reset and the step count is
-  // kept). Without a filter yet, one is made for as many particles.
+  // kept). Without a filter yet, one is made for as many particles. The
+  // filter stops rejuvenating until the next reset: the real history no
+  // longer describes the belief.
   void set_belief(ParticleBelief belief);
 
   // The planner's action for the current belief. `steps_left` <= 0 counts
@@ -72,6 +76,7 @@ class Agent {
   Planner* planner_;
   int horizon_;
   double max_proposal_factor_;
+  int rejuvenation_moves_;
   Rng filter_rng_;
   std::optional<SirFilter> filter_;
   ParticleBelief belief_;

@@ -73,22 +73,32 @@ struct SirReport {
   bool recovered_by_hook = false;
   bool observation_ignored = false;  // last resort: kept unweighted particles
   double ess = 0.0;                  // before the final resampling
+  bool rejuvenated = false;          // the model's BeliefRejuvenation moved the particles
 };
 
 // After a depleted first round the filter keeps proposing, up to this many
 // times the particle count in total, before it falls back to the model's
 // consistent-state hook or ignores the observation.
 inline constexpr double kDefaultMaxProposalFactor = 10.0;
+// The most rejuvenation moves [planning] accepts (each costs about one pass
+// over the particles and the history).
+inline constexpr int kMaxRejuvenationMoves = 1000;
 
 // What the filter uses of a model when the model has it (capabilities.hpp).
 inline const CapabilityNeeds kSirFilterNeeds{
-    {}, {Capability::consistent_states, Capability::deterministic_transitions}};
+    {},
+    {Capability::consistent_states, Capability::deterministic_transitions,
+     Capability::belief_rejuvenation}};
 
 class SirFilter {
  public:
   struct Options {
     std::size_t num_particles = 1000;
     double max_proposal_factor = kDefaultMaxProposalFactor;
+    // MH moves per hidden component after each resampling that duplicated
+    // particles, when the model has BeliefRejuvenation; 0: the paper's plain
+    // SIR ([planning] rejuvenation_moves, docs/solvers.md §Shared.2).
+    int rejuvenation_moves = 0;
   };
 
   SirFilter(const Model& model, Options options);
@@ -101,12 +111,25 @@ class SirFilter {
   // Bayes update after executing `action`, observing `o`; `real_terminal` is
   // whether the real system terminated. Replaces `belief` by num_particles
   // equally weighted particles. Never throws for depletion: it is reported.
+  // The filter keeps (action, o) of every update: rejuvenation targets the
+  // posterior given this whole history, so a filter serves one run.
   SirReport update(ParticleBelief& belief, int action, std::span<const double> o,
                    bool real_terminal, Rng& rng);
+
+  // The belief no longer comes from the initial belief and this filter's
+  // history (it was replaced from outside): stop rejuvenating, since the
+  // kernel's target would not be its posterior.
+  void forget_history();
+  std::span<const int> actions() const { return actions_; }
+  std::span<const double> observations() const { return observations_; }
 
  private:
   const Model& model_;
   const ConsistentStateSampler* consistent_states_;
+  const BeliefRejuvenation* rejuvenation_;
+  bool history_known_ = true;
+  std::vector<int> actions_;
+  std::vector<double> observations_;
   bool stochastic_transitions_;
   Options options_;
   // Scratch reused between updates.

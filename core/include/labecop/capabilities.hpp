@@ -40,8 +40,9 @@ enum class Capability : int {
   default_policy,
   state_policy,
   history_policy,
+  belief_rejuvenation,
 };
-inline constexpr std::size_t kCapabilityCount = 13;
+inline constexpr std::size_t kCapabilityCount = 14;
 
 struct CapabilityName {
   std::string_view key;   // the model function (or Lua key / C callback) that supplies it
@@ -61,6 +62,7 @@ inline constexpr std::array<CapabilityName, kCapabilityCount> kCapabilityNames =
     {"default_policy_action", "a default policy"},
     {"state_policy_action", "a state policy"},
     {"history_policy", "a history policy (preferred actions)"},
+    {"rejuvenate", "a posterior-invariant move of the real belief"},
 }};
 constexpr const CapabilityName& capability_name(Capability c) {
   return kCapabilityNames[static_cast<std::size_t>(c)];
@@ -206,6 +208,23 @@ class PreferredActions {
   virtual const HistoryPolicy* history_policy() const = 0;
 };
 
+// Rejuvenation of the real belief (docs/solvers.md §Shared.2): a Markov
+// kernel that leaves the exact posterior given the run's whole real history
+// invariant (resample-move, Gilks & Berzuini 2001), for models whose hidden
+// parameters never move, so that resampling alone would only ever lose
+// distinct values. `actions` are the executed actions since the run started
+// and `observations` their observations (row t, obs_dim values); `belief`
+// holds the equally weighted particles the SIR filter has just resampled,
+// which the kernel moves in place `moves` times (MH steps per hidden
+// component). Particles of terminal states are left alone.
+class BeliefRejuvenation {
+ public:
+  static constexpr Capability kId = Capability::belief_rejuvenation;
+  virtual ~BeliefRejuvenation() = default;
+  virtual void rejuvenate(ParticleBelief& belief, std::span<const int> actions,
+                          std::span<const double> observations, int moves, Rng& rng) const = 0;
+};
+
 template <class... C>
 struct CapabilityList {
   static constexpr std::size_t size = sizeof...(C);
@@ -214,7 +233,7 @@ using AllCapabilities =
     CapabilityList<GaussianObservation, LeafHeuristic, RolloutPolicy, BeliefLeafFactory,
                    ObservationBounds, ConsistentStateSampler, DeterministicTransitions,
                    RewardBounds, DespotUpperBound, ParticleLowerBound, DefaultPolicy, StatePolicy,
-                   PreferredActions>;
+                   PreferredActions, BeliefRejuvenation>;
 static_assert(AllCapabilities::size == kCapabilityCount);
 
 // What a solver (or the filter, or the discretiser) asks of a model: every

@@ -81,6 +81,7 @@ struct PlanningSettings {
   double time_s = 1.0;            // wall-clock budget per step; 0 = none
   std::int64_t episodes = 0;      // episode budget per step; 0 = none
   std::int64_t particles = 1000;  // particles of the SIR belief filter
+  std::int64_t rejuvenation_moves = 0;  // SirFilter::Options::rejuvenation_moves; 0 = plain SIR
 };
 
 struct ExperimentSettings {

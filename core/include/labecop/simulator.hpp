@@ -18,6 +18,7 @@ struct SimOptions {
   Budget budget;
   std::size_t particles = 1000;
   double max_proposal_factor = kDefaultMaxProposalFactor;
+  int rejuvenation_moves = 0;         // SirFilter::Options::rejuvenation_moves
   int max_steps = 0;                  // 0: the model's own max_steps()
   bool record_trace = false;          // keep a StepRecord per step
   std::size_t trace_particles = 100;  // belief sample size kept per trace step

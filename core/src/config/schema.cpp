@@ -21,7 +21,11 @@ const ParamBinder<PlanningSettings>& planning_params() {
           .integer(&PlanningSettings::episodes, "episodes",
                    "episode (simulation) budget per step; 0 = none", 0)
           .integer(&PlanningSettings::particles, "particles", "particles of the SIR belief filter",
-                   1, static_cast<std::int64_t>(kMaxParticles));
+                   1, static_cast<std::int64_t>(kMaxParticles))
+          .integer(&PlanningSettings::rejuvenation_moves, "rejuvenation_moves",
+                   "MH moves per hidden component that rejuvenate the real belief after each "
+                   "resampling, for models with belief rejuvenation (Passage); 0 = plain SIR",
+                   0, kMaxRejuvenationMoves);
   return binder;
 }
 

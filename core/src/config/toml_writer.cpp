@@ -148,6 +148,9 @@ std::string ExperimentConfig::effective_toml() const {
      << "time_s = " << format_param_value(planning.time_s) << "\n"
      << "episodes = " << planning.episodes << "\n"
      << "particles = " << planning.particles << "\n";
+  // Written only when set, so files of plain-SIR experiments stay as they were.
+  if (planning.rejuvenation_moves != 0)
+    os << "rejuvenation_moves = " << planning.rejuvenation_moves << "\n";
   os << "\n[experiment]\n"
      << "runs = " << experiment.runs << "\n"
      << "seed = " << seed_toml(experiment.seed) << "\n"

@@ -203,6 +203,7 @@ FinishedRun execute(const Registry& registry, const ExperimentPlan& plan, const 
     SimOptions sim;
     sim.budget = Budget{c.planning.time_s, c.planning.episodes};
     sim.particles = static_cast<std::size_t>(c.planning.particles);
+    sim.rejuvenation_moves = static_cast<int>(c.planning.rejuvenation_moves);
     sim.max_steps = static_cast<int>(c.experiment.max_steps);
     sim.record_trace = record_trace;
     sim.trace_particles = options.trace_particles;
