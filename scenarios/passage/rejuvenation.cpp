@@ -111,15 +111,24 @@ void Passage::rejuvenate(ParticleBelief& belief, std::span<const int> actions,
       double ox = s[kx], oy = s[ky];
       double lt = obstacle_log_target(i, ox, oy, h);
       for (int step = 0; step < moves; ++step) {
-        const double cx = ox + px * rng.normal(), cy = oy + py * rng.normal();
-        const double lc = obstacle_log_target(i, cx, cy, h);
-        if (lc == kNegInf) continue;
-        // A particle outside the support (after a last-resort update) moves
-        // to the first candidate inside it.
-        if (lt == kNegInf || std::log(rng.uniform()) < lc - lt) {
-          ox = cx;
-          oy = cy;
-          lt = lc;
+        // Two MH steps per move: a random walk, which explores a mode, and an
+        // independence proposal from the uniform prior (whose density cancels
+        // in the ratio), which can jump between the modes a SCAN leaves (the
+        // two sides of an arc around the robot's column).
+        for (int kind = 0; kind < 2; ++kind) {
+          const double cx =
+              kind == 0 ? ox + px * rng.normal() : config_.obstacle_x_min[u] + wx * rng.uniform();
+          const double cy =
+              kind == 0 ? oy + py * rng.normal() : config_.obstacle_y_min[u] + wy * rng.uniform();
+          const double lc = obstacle_log_target(i, cx, cy, h);
+          if (lc == kNegInf) continue;
+          // A particle outside the support (after a last-resort update) moves
+          // to the first candidate inside it.
+          if (lt == kNegInf || std::log(rng.uniform()) < lc - lt) {
+            ox = cx;
+            oy = cy;
+            lt = lc;
+          }
         }
       }
       s[kx] = ox;

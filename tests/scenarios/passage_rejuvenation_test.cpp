@@ -83,9 +83,10 @@ Moments particle_moments(const ParticleBelief& b) {
 
 // FORWARD to (4, 1.5), SCAN, FORWARD to (4, 2.5): the reading puts the
 // obstacle on an arc, the survived second move cuts the part of the arc in
-// front of the robot. From every particle at one feasible point, 200 moves must
-// reach the grid posterior: a kernel that is not invariant for it (a missing
-// log σ, a forgotten move, a wrong range) converges elsewhere.
+// front of the robot, so the posterior has two modes, left and right of the
+// column. From a sample of the prior, 200 moves must reach the grid
+// posterior: a kernel that is not invariant for it (a missing log σ, a
+// forgotten move, a wrong range) converges elsewhere.
 TEST(PassageRejuvenation, KernelConvergesToTheGridPosterior) {
   const Passage m(one_obstacle());
   const double true_x = 4.9, true_y = 2.9;  // right of the robot's column
@@ -103,8 +104,14 @@ TEST(PassageRejuvenation, KernelConvergesToTheGridPosterior) {
   const Moments grid = grid_moments(m, h);
   const std::size_t n = 4000;
   ParticleBelief b(m.state_dim());
-  for (std::size_t p = 0; p < n; ++p) b.push_back({{4.0, 2.5, true_x, true_y, Passage::kAlive}});
   Rng rng(7);
+  std::vector<double> s(static_cast<std::size_t>(m.state_dim()));
+  while (b.size() < n) {  // the prior, restricted to the support of the posterior
+    m.sample_initial_state(rng, s);
+    s[0] = 4.0;
+    s[1] = 2.5;
+    if (m.obstacle_log_target(0, s[2], s[3], h) > -INFINITY) b.push_back(s);
+  }
   m.rejuvenate(b, actions, obs, 200, rng);
   const Moments got = particle_moments(b);
   // After 200 moves the particles are independent draws to a good
@@ -137,9 +144,13 @@ TEST(PassageRejuvenation, FilterRestoresDistinctObstaclePositionsAfterAScan) {
   const Passage m;
   Rng world(3);
   std::vector<double> truth(static_cast<std::size_t>(m.state_dim())), next(truth.size());
-  std::vector<double> o(static_cast<std::size_t>(m.obs_dim()));
+  std::vector<double> o1(static_cast<std::size_t>(m.obs_dim())), o2(o1.size());
+  const std::vector<double> null_obs(o1.size(), Passage::kNullObservation);
   m.sample_initial_state(world, truth);
-  m.step(truth, Passage::kScan, world, next, o);
+  m.step(truth, Passage::kForward, world, next, o1);
+  truth = next;
+  m.step(truth, Passage::kScan, world, next, o1);
+  m.step(truth, Passage::kScan, world, next, o2);
 
   auto distinct_x3 = [](const ParticleBelief& b) {
     std::set<double> xs;
@@ -151,7 +162,9 @@ TEST(PassageRejuvenation, FilterRestoresDistinctObstaclePositionsAfterAScan) {
     SirFilter filter(m, SirFilter::Options{1000, kDefaultMaxProposalFactor, moves});
     Rng rng(11);
     ParticleBelief b = filter.initial_belief(rng);
-    const SirReport r = filter.update(b, Passage::kScan, o, false, rng);
+    EXPECT_FALSE(filter.update(b, Passage::kForward, null_obs, false, rng).rejuvenated);
+    EXPECT_EQ(filter.update(b, Passage::kScan, o1, false, rng).rejuvenated, moves > 0);
+    const SirReport r = filter.update(b, Passage::kScan, o2, false, rng);
     EXPECT_EQ(r.rejuvenated, moves > 0);
     distinct[moves > 0] = distinct_x3(b);
     std::printf("moves %d: ESS %.1f, %zu distinct X3 of 1000\n", moves, r.ess, distinct_x3(b));
@@ -220,17 +233,19 @@ TEST(PassageRejuvenation, OffIsPlainSirAndIdentityResamplingIsNotMoved) {
   }
   EXPECT_EQ(states[0], states[1]);
 
-  // A null-observation LEFT from the start kills no particle: no move, no draw.
+  // A null-observation LEFT from the start kills no particle: the resampling
+  // is the identity, and the particles keep their obstacles.
   SirFilter filter(m, SirFilter::Options{500, kDefaultMaxProposalFactor, 5});
-  Rng a(9), b_rng(9);
-  ParticleBelief b = filter.initial_belief(a);
-  (void)filter.initial_belief(b_rng);
-  const std::vector<double> null_obs(o.size(), Passage::kNullObservation);
-  const SirReport r = filter.update(b, Passage::kLeft, null_obs, false, a);
+  Rng rng(9);
+  ParticleBelief b = filter.initial_belief(rng);
+  const ParticleBelief before = b;
+  const SirReport r = filter.update(b, Passage::kLeft, null_obs, false, rng);
   EXPECT_FALSE(r.rejuvenated);
   EXPECT_EQ(r.survivors, 500u);
+  for (std::size_t p = 0; p < b.size(); ++p)
+    for (std::size_t k = 2; k < 8; ++k) ASSERT_EQ(b.state(p)[k], before.state(p)[k]);
   ASSERT_EQ(filter.actions().size(), 1u);
-  EXPECT_EQ(filter.observations().size(), o.size());
+  EXPECT_EQ(filter.observations().size(), o1.size());
 }
 
 // A belief set from outside is not the posterior of the filter's history:

@@ -26,15 +26,19 @@ struct Summary {
   double mean = 0.0, ci95 = 0.0;
   double scans_per_run = 0.0, runs_with_scan = 0.0, goal_rate = 0.0, steps = 0.0;
   int depletions = 0;  // SIR updates that found no surviving particle
+  int collisions = 0;  // runs that ended with the collision reward
+  std::vector<double> returns;  // per run, in seed order
 };
 
-// Runs `runs` seeded runs with planners from make_planner(model, planner_seed).
+// Runs `runs` seeded runs with planners from make_planner(model, planner_seed),
+// the real belief rejuvenated with `rejuvenation_moves` (docs/solvers.md §Shared.2).
 template <class MakePlanner>
 Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std::uint64_t seed,
-                      MakePlanner make_planner) {
+                      MakePlanner make_planner, int rejuvenation_moves = 0) {
   SimOptions sim;
   sim.budget = {0.0, episodes};
   sim.particles = 1000;
+  sim.rejuvenation_moves = rejuvenation_moves;
   Summary s;
   s.runs = runs;
   std::vector<double> returns;
@@ -50,7 +54,9 @@ Summary run_many_with(const Passage& model, int runs, std::int64_t episodes, std
     s.steps += r.steps;
     s.depletions += r.depletions;
     s.goal_rate += r.terminal_reason == "terminal" && r.final_reward == 1000.0;
+    s.collisions += r.terminal_reason == "terminal" && r.final_reward == -1000.0;
   }
+  s.returns = returns;
   const SampleStats stats = sample_stats(returns);
   s.mean = stats.mean;
   s.ci95 = stats.ci95;
