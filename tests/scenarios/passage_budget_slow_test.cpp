@@ -1,0 +1,44 @@
+// Issue 12 item 8, "more episodes never make LABECOP worse", on Passage with
+// the belief-level leaf and the real belief rejuvenated (docs/solvers.md
+// §Shared.2, docs/passage.md §Rejuvenation; docs/results.md "Does LABECOP get
+// worse with more episodes?"). Slow (16 runs at 1,000 and at 4,000 episodes per
+// step, about 2 minutes on one core): ctest label "slow".
+#include "passage_runs.hpp"
+
+using namespace labecop;
+using namespace labecop::passage_runs;
+
+TEST(PassageBudgetSlow, MoreEpisodesAreNotWorseAndDoNotCollide) {
+  const int runs = 16;
+  const double c = 1000.0;  // scenarios/passage.toml's
+  const int moves = 10;     // scenarios/passage.toml's rejuvenation_moves
+  PassageConfig config;
+  config.leaf = PassageLeaf::lane_path_belief;
+  const Passage model(config);
+  LabecopOptions options;
+  options.c = c;
+  auto make = [&](const Passage& m, std::uint64_t s) {
+    return std::make_unique<LabecopPlanner>(m, options, s);
+  };
+  // Seed 2: not the seeds the budget study of docs/results.md looked at (seed 1).
+  const Summary small = run_many_with(model, runs, 1000, 2, make, moves);
+  const Summary large = run_many_with(model, runs, 4000, 2, make, moves);
+  print("lane_path_belief, 1000 episodes", small, 1000, c);
+  print("lane_path_belief, 4000 episodes", large, 4000, c);
+  double diff = 0.0;
+  for (int i = 0; i < runs; ++i) diff += (large.returns[i] - small.returns[i]) / runs;
+  std::printf("paired mean difference (4000 - 1000): %.1f\n", diff);
+  // The runs are paired (same seeds, same world draws while the actions agree).
+  // Without collisions the paired differences have a standard deviation of
+  // about 67 (seed 1, the 19 runs without a collision, 1,000 against 3,000
+  // episodes), so 3 standard errors over 16 runs are 50: a budget that plans worse in every run by
+  // more than a scan's cost fails, and so does one extra collision (it moves
+  // the mean by about 1,500 / 16 = 94).
+  EXPECT_GE(diff, -50.0);
+  // With the exact posterior the collisions left are the risks the posterior
+  // prices (about 2% on run 6 of seed 1, docs/results.md); on these seeds there
+  // is none at the larger budget. A depleted belief made them (seed 1, plain
+  // SIR: 1, 2 and 1 collisions at 1,000, 3,000 and 10,000 episodes).
+  EXPECT_EQ(large.collisions, 0);
+  EXPECT_GE(large.goal_rate, 0.9);
+}
