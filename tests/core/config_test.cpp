@@ -168,7 +168,7 @@ threds = 2
                       "(\"fast\"; write numbers and booleans without quotes)");
   EXPECT_EQ(t[6], path +
                       ":14:1: error: unknown key 'runs' in [planning]; 'runs' belongs in "
-                      "[experiment] (valid keys: time_s, episodes, particles)");
+                      "[experiment] (valid keys: time_s, episodes, particles, rejuvenation_moves)");
   EXPECT_EQ(t[7], path + ":17:8: error: 'runs' = 0 is outside [1, 1000000000] in [experiment]");
   EXPECT_EQ(t[8], path + ":18:8: error: 'seed' = -1 is outside [0, 18446744073709551615] in [experiment]");
   EXPECT_EQ(t[9], path +
@@ -272,7 +272,7 @@ TEST_F(ConfigTest, OverrideErrorsCiteTheOverride) {
             "[[solver]] 'random'");
   EXPECT_EQ(t[2],
             "--set planning.budget=3: error: unknown key 'budget' in [planning] (valid "
-            "keys: time_s, episodes, particles)");
+            "keys: time_s, episodes, particles, rejuvenation_moves)");
   EXPECT_EQ(t[3],
             "--runs many: error: 'runs' in [experiment] must be an integer, got a string "
             "(\"many\"; write numbers and booleans without quotes)");
