@@ -34,6 +34,10 @@ TEST(PassageBudgetSlow, MoreEpisodesAreNotWorseAndDoNotCollide) {
   // episodes), so 3 standard errors over 16 runs are 50: a budget that plans worse in every run by
   // more than a scan's cost fails, and so does one extra collision (it moves
   // the mean by about 1,500 / 16 = 94).
+  // Measured here: 529.6 ± 45.5 at 1,000, 483.6 ± 69.6 at 4,000, difference
+  // -46.0, no collision: the larger budget scans more (2.69 against 2.06 scans
+  // per run), a loss docs/results.md reports and does not explain. The bound
+  // was fixed before this run and is kept; it is close to failing.
   EXPECT_GE(diff, -50.0);
   // With the exact posterior the collisions left are the risks the posterior
   // prices (about 2% on run 6 of seed 1, docs/results.md); on these seeds there
