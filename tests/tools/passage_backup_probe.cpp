@@ -35,6 +35,8 @@ struct Sums {
   double n = 0, nplus = 0, ess = 0, ess_own = 0, own_share = 0, ess_argmax = 0, share_argmax = 0;
   double max = 0, mean = 0, max_qualified = 0;
   double twin = 0, root_twin = 0;  // Q̂_A(argmax_A) - Q̂_B(argmax_A), B an independent search
+  double fresh_tree = 0, fresh_root = 0;  // in-tree max below SCAN, fresh search's root max
+  int fresh_count = 0;
   int count = 0, twin_count = 0;
 };
 
@@ -63,6 +65,9 @@ int main(int argc, char** argv) {
                                 argc > 4 ? std::atoll(argv[4]) : 4000};
   const bool mc = argc > 5 && std::string(argv[5]) == "mc";
   const double min_ess = argc > 6 ? std::atof(argv[6]) : 5.0;
+  // Readings per step that also get a fresh search (same budget) on the root
+  // belief re-weighted by the reading: the value the next real step would see.
+  const int num_fresh = argc > 7 ? std::atoi(argv[7]) : 0;
   PassageConfig config;
   config.leaf = PassageLeaf::lane_path_belief;
   const Passage model(config);
@@ -78,6 +83,7 @@ int main(int argc, char** argv) {
   std::vector<double> next(static_cast<std::size_t>(model.state_dim()));
   std::vector<double> obs(static_cast<std::size_t>(model.obs_dim()));
   std::vector<double> states;
+  std::vector<double> states_scratch(static_cast<std::size_t>(model.obs_dim()));
   std::vector<int> actions;
   int steps = 0;
   for (int run = 0; run < runs; ++run) {
@@ -157,6 +163,23 @@ int main(int argc, char** argv) {
           s.own_share += own / (own + wall);
           s.ess_argmax += ess_of(per_action[static_cast<std::size_t>(arg)]);
           s.share_argmax += st.wsum[static_cast<std::size_t>(arg)] / wsum;
+          if (k < num_fresh) {
+            ParticleBelief posterior(model.state_dim());
+            for (std::size_t j = 0; j < belief.size(); ++j) {
+              model.step(belief.state(j), scan, obs_rng, next, std::span<double>(states_scratch));
+              posterior.push_back(next, belief.log_weight(j) +
+                                            model.obs_log_density(next, scan, obs));
+            }
+            LabecopPlanner fresh(model, options, derive_seed(seeds.planner, 9000 + t * 64 + k));
+            fresh.begin(posterior, model.max_steps() - t - 1);
+            for (long long e = 0; e < budgets[b]; ++e) fresh.sample_episode();
+            double root_max = -std::numeric_limits<double>::infinity();
+            for (int a = 0; a < num_actions; ++a)
+              if (fresh.root_weight(a) > 0.0) root_max = std::max(root_max, fresh.root_q(a));
+            s.fresh_tree += best;
+            s.fresh_root += root_max;
+            ++s.fresh_count;
+          }
           s.max += best;
           s.mean += mean;
           s.max_qualified += std::isfinite(best_q) ? best_q : mean;
@@ -196,6 +219,11 @@ int main(int argc, char** argv) {
         "  selection bias (an independent search's Q̂ of the argmax): below SCAN %.1f (%d),"
         " at the root %.1f\n",
         s.twin / s.twin_count, s.twin_count, s.root_twin / steps);
+    if (s.fresh_count > 0)
+      std::printf("  %d readings: in-tree max below SCAN %.1f, fresh search on the posterior %.1f,"
+                  " difference %.1f\n",
+                  s.fresh_count, s.fresh_tree / s.fresh_count, s.fresh_root / s.fresh_count,
+                  (s.fresh_tree - s.fresh_root) / s.fresh_count);
   }
   return 0;
 }
