@@ -37,6 +37,8 @@ struct Sums {
   double twin = 0, root_twin = 0;  // Q̂_A(argmax_A) - Q̂_B(argmax_A), B an independent search
   double fresh_tree = 0, fresh_root = 0;  // in-tree max below SCAN, fresh search's root max
   int fresh_count = 0;
+  double root_twin_scan = 0;  // root_twin at the steps where search A picks SCAN
+  int scan_picked = 0;
   int count = 0, twin_count = 0;
 };
 
@@ -109,6 +111,10 @@ int main(int argc, char** argv) {
         for (int a = 1; a < num_actions; ++a)
           if (planner.root_q(a) > planner.root_q(root_best)) root_best = a;
         sums[b].root_twin += planner.root_q(root_best) - twin.root_q(root_best);
+        if (root_best == scan) {
+          sums[b].root_twin_scan += planner.root_q(root_best) - twin.root_q(root_best);
+          ++sums[b].scan_picked;
+        }
         for (int a = 0; a < num_actions; ++a) {
           root_q[b][static_cast<std::size_t>(a)] += planner.root_q(a);
           root_w[b][static_cast<std::size_t>(a)] += planner.root_weight(a);
@@ -219,6 +225,9 @@ int main(int argc, char** argv) {
         "  selection bias (an independent search's Q̂ of the argmax): below SCAN %.1f (%d),"
         " at the root %.1f\n",
         s.twin / s.twin_count, s.twin_count, s.root_twin / steps);
+    if (s.scan_picked > 0)
+      std::printf("  at the %d steps where the search picks SCAN, its root selection bias %.1f\n",
+                  s.scan_picked, s.root_twin_scan / s.scan_picked);
     if (s.fresh_count > 0)
       std::printf("  %d readings: in-tree max below SCAN %.1f, fresh search on the posterior %.1f,"
                   " difference %.1f\n",
