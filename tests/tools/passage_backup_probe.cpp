@@ -173,8 +173,8 @@ int main(int argc, char** argv) {
             ParticleBelief posterior(model.state_dim());
             for (std::size_t j = 0; j < belief.size(); ++j) {
               model.step(belief.state(j), scan, obs_rng, next, std::span<double>(states_scratch));
-              posterior.push_back(next, belief.log_weight(j) +
-                                            model.obs_log_density(next, scan, obs));
+              posterior.push_back(next,
+                                  belief.log_weight(j) + model.obs_log_density(next, scan, obs));
             }
             LabecopPlanner fresh(model, options, derive_seed(seeds.planner, 9000 + t * 64 + k));
             fresh.begin(posterior, model.max_steps() - t - 1);
@@ -229,10 +229,11 @@ int main(int argc, char** argv) {
       std::printf("  at the %d steps where the search picks SCAN, its root selection bias %.1f\n",
                   s.scan_picked, s.root_twin_scan / s.scan_picked);
     if (s.fresh_count > 0)
-      std::printf("  %d readings: in-tree max below SCAN %.1f, fresh search on the posterior %.1f,"
-                  " difference %.1f\n",
-                  s.fresh_count, s.fresh_tree / s.fresh_count, s.fresh_root / s.fresh_count,
-                  (s.fresh_tree - s.fresh_root) / s.fresh_count);
+      std::printf(
+          "  %d readings: in-tree max below SCAN %.1f, fresh search on the posterior %.1f,"
+          " difference %.1f\n",
+          s.fresh_count, s.fresh_tree / s.fresh_count, s.fresh_root / s.fresh_count,
+          (s.fresh_tree - s.fresh_root) / s.fresh_count);
   }
   return 0;
 }
