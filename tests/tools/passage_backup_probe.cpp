@@ -2,7 +2,7 @@
 // SCAN at every step of Passage runs, at two episode budgets: a study tool
 // for docs/results.md §"Does LABECOP get worse with more episodes?".
 //
-//   passage_backup_probe RUNS OBS [E1=1000] [E2=4000] [backup=max|mc] [min_ess=5]
+//   passage_backup_probe RUNS OBS [E1=1000] [E2=4000] [max|mc] [min_ess=5] [fresh=0] [scan]
 //
 // Runs 0..RUNS-1 of seed 2 (the slow test's), lane_path_belief leaf, c = 1000,
 // rejuvenation 10, replayed as the CLI plays them at E1. At every step, fresh
@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   // Readings per step that also get a fresh search (same budget) on the root
   // belief re-weighted by the reading: the value the next real step would see.
   const int num_fresh = argc > 7 ? std::atoi(argv[7]) : 0;
+  // "scan": only at the steps where the run (at E1) scans.
+  const bool scan_steps_only = argc > 8 && std::string(argv[8]) == "scan";
   PassageConfig config;
   config.leaf = PassageLeaf::lane_path_belief;
   const Passage model(config);
@@ -100,6 +102,7 @@ int main(int argc, char** argv) {
     model.sample_initial_state(world_rng, world);
     for (int t = 0; t < model.max_steps() && !model.is_terminal(world); ++t) {
       const ParticleBelief belief = agent.belief();
+      const int action = agent.plan({0.0, budgets[0]}, model.max_steps() - t);
       for (int b = 0; b < 2; ++b) {
         LabecopPlanner planner(model, options, derive_seed(seeds.planner, 1000 + t));
         LabecopPlanner twin(model, options, derive_seed(seeds.planner, 5000 + t));
@@ -169,7 +172,7 @@ int main(int argc, char** argv) {
           s.own_share += own / (own + wall);
           s.ess_argmax += ess_of(per_action[static_cast<std::size_t>(arg)]);
           s.share_argmax += st.wsum[static_cast<std::size_t>(arg)] / wsum;
-          if (k < num_fresh) {
+          if (k < num_fresh && (!scan_steps_only || action == scan)) {
             ParticleBelief posterior(model.state_dim());
             for (std::size_t j = 0; j < belief.size(); ++j) {
               model.step(belief.state(j), scan, obs_rng, next, std::span<double>(states_scratch));
@@ -193,7 +196,6 @@ int main(int argc, char** argv) {
         }
       }
       ++steps;
-      const int action = agent.plan({0.0, budgets[0]}, model.max_steps() - t);
       const StepResult r = model.step(world, action, world_rng, next, obs);
       world = next;
       agent.update(action, obs, r.terminal);
