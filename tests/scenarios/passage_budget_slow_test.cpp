@@ -11,7 +11,7 @@ using namespace labecop::passage_runs;
 TEST(PassageBudgetSlow, MoreEpisodesAreNotWorseAndDoNotCollide) {
   const int runs = 16;
   const double c = 1000.0;  // scenarios/passage.toml's
-  const int moves = 10;     // scenarios/passage.toml's rejuvenation_moves
+  const int moves = 10;     // docs/passage.md §Rejuvenation (scenarios/passage.toml keeps 0)
   PassageConfig config;
   config.leaf = PassageLeaf::lane_path_belief;
   const Passage model(config);
