@@ -126,15 +126,27 @@ double AbtPlanner::estimate(int node) const {
     }
     return n > 0 ? total / static_cast<double>(n) : 0.0;
   }
-  double best = -std::numeric_limits<double>::infinity();
+  double best = -std::numeric_limits<double>::infinity(), total = 0.0;
+  std::int64_t n = 0;
   bool any = false;
   for (int a = 0; a < num_actions_; ++a) {
     const std::size_t ba = tree_.slot(node, a);
-    if (tree_.visits[ba] == 0) continue;
+    total += tree_.total_q[ba];
+    n += tree_.visits[ba];
+    if (tree_.visits[ba] == 0 || tree_.visits[ba] < options_.min_action_visits) continue;
     best = std::max(best, tree_.total_q[ba] / static_cast<double>(tree_.visits[ba]));
     any = true;
   }
-  return any ? best : 0.0;
+  // No action with min_action_visits samples yet: the mean of all samples,
+  // which is 0 with none (OPPT's value of an unvisited belief).
+  if (any) return best;
+  return n > 0 ? total / static_cast<double>(n) : 0.0;
+}
+
+double AbtPlanner::action_q(int node, int a) const {
+  const std::int64_t n = action_visits(node, a);
+  if (n == 0) return std::numeric_limits<double>::quiet_NaN();
+  return tree_.total_q[tree_.slot(node, a)] / static_cast<double>(n);
 }
 
 int AbtPlanner::select_action(int node) {
@@ -340,6 +352,10 @@ const ParamBinder<AbtOptions>& abt_params() {
                   {{"max", AbtEstimator::max}, {"mean", AbtEstimator::mean}},
                   "belief value in backups: max over visited actions of mean Q (OPPT), or the "
                   "visit-weighted mean of all samples (TAPIR's examples)")
+          .integer(&AbtOptions::min_action_visits, "min_action_visits",
+                   "the max estimator takes only actions with at least this many visits (the "
+                   "mean of all samples while none has); 1 = OPPT's",
+                   1)
           .boolean(&AbtOptions::reuse_tree, "reuse_tree",
                    "keep the subtree of the real action and observation across steps (OPPT); "
                    "false rebuilds the tree at every step")

@@ -21,6 +21,8 @@ struct AbtOptions {
   int max_depth = 0;  // 0: default_max_depth(discount); relative to the current belief
   AbtEstimator estimator = AbtEstimator::max;
   bool reuse_tree = true;  // keep the matched subtree across real steps (docs/solvers.md §ABT.4)
+  // The max estimator ignores actions with fewer visits; 1 is OPPT's (docs/solvers.md §ABT.3).
+  int min_action_visits = 1;
   DiscretiserConfig discretisation;
   double c_rel = ExplorationConstant::kDefaultRelative;
 };
@@ -38,6 +40,21 @@ class AbtPlanner final : public Planner {
   const PlanStats& last_stats() const override { return stats_; }
 
   int tree_size() const { return tree_.size; }
+  // Read-only view of the tree for study tools (tests/tools/abt_probe.cpp).
+  // Node 0 is the root; particles(b) counts the sequences that entered b.
+  double node_value(int node) const { return tree_.value[static_cast<std::size_t>(node)]; }
+  std::int64_t particles(int node) const {
+    return tree_.edge_visits[static_cast<std::size_t>(node)];
+  }
+  bool expanded(int node) const { return tree_.expanded(node); }
+  std::int64_t action_visits(int node, int a) const {
+    return tree_.expanded(node) ? tree_.visits[tree_.slot(node, a)] : 0;
+  }
+  double action_q(int node, int a) const;  // mean of the frozen samples; NaN if unvisited
+  int child_count(int node, int a) const {
+    return tree_.expanded(node) ? tree_.branches[tree_.slot(node, a)].size() : 0;
+  }
+  int child(int node, int a, int i) const { return tree_.branches[tree_.slot(node, a)].child(i); }
   std::size_t stored_entries() const { return histories_.node.size(); }
 
  private:
