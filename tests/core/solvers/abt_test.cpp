@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "labecop/error.hpp"
 #include "labecop/planner.hpp"
 #include "tree_solver_testing.hpp"
 
@@ -35,4 +36,22 @@ TEST(Abt, BackupsFreezeSamplesOfTheEstimatorsValue) {
     seen[first_was_best] = true;
   }
   EXPECT_TRUE(seen[0] && seen[1]);  // both orders occur over 20 seeds
+}
+
+// min_action_visits (docs/solvers.md §ABT.3): 1 is the max estimator itself;
+// with more visits than any action gets, every belief is valued by the mean
+// of its samples, so the root's Q-values are exactly the mean estimator's.
+TEST(Abt, MinActionVisitsMovesTheMaxEstimatorTowardsTheMean) {
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    Params one = with_c(0.0), all = with_c(0.0), mean = with_c(0.0);
+    one.set("min_action_visits", std::int64_t{1});
+    all.set("min_action_visits", std::int64_t{1000});
+    mean.set("estimator", std::string("mean"));
+    EXPECT_EQ(plan_two_stage("abt", one, seed).root_q,
+              plan_two_stage("abt", with_c(0.0), seed).root_q);
+    EXPECT_EQ(plan_two_stage("abt", all, seed).root_q, plan_two_stage("abt", mean, seed).root_q);
+  }
+  Params bad = with_c(0.0);
+  bad.set("min_action_visits", std::int64_t{0});
+  EXPECT_THROW(plan_two_stage("abt", bad, 1), Error);
 }
