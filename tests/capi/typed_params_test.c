@@ -41,12 +41,13 @@ static void test_labecop_parameters(void) {
                                 "merge_histories",
                                 "reuse_episodes",
                                 "min_reuse_ess"};
-  static const int types[] = {
-      LBC_PARAM_REAL, LBC_PARAM_INTEGER, LBC_PARAM_STRING,  LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,
-      LBC_PARAM_REAL, LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,    LBC_PARAM_BOOLEAN,
-      LBC_PARAM_BOOLEAN, LBC_PARAM_REAL};
+  static const int types[] = {LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_STRING,
+                              LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,  LBC_PARAM_REAL,
+                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,
+                              LBC_PARAM_BOOLEAN, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL};
   static const char* defaults[] = {
-      "-1.0", "0", "\"bellman_max\"", "true", "\"max_q\"", "inf", "0", "true", "0.5", "true", "false", "10.0"};
+      "-1.0", "0",    "\"bellman_max\"", "true", "\"max_q\"", "inf", "0", "true",
+      "0.5",  "true", "false",           "10.0"};
   CHECK(e.num_params == 12);
   for (size_t i = 0; i < 12 && i < e.num_params; ++i) {
     const lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", i);

@@ -217,7 +217,8 @@ bool LabecopPlanner::take_reused(const ParticleBelief& belief, int steps_left) {
   // Only the belief and step update() prepared for: else the store belongs to another search.
   return std::max(1, steps_left) == reuse_steps_left_ &&
          belief.size() + reused_root_log_w0_.size() == root_log_w0_.size() &&
-         belief.state_dim() == model_.state_dim() && belief_fingerprint(belief) == reuse_fingerprint_;
+         belief.state_dim() == model_.state_dim() &&
+         belief_fingerprint(belief) == reuse_fingerprint_;
 }
 
 void LabecopPlanner::append_reused_roots() {
