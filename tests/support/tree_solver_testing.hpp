@@ -13,6 +13,7 @@
 
 #include "labecop/belief.hpp"
 #include "labecop/planner.hpp"
+#include "labecop/registry.hpp"
 #include "labecop/simulator.hpp"
 #include "run_summary.hpp"
 
@@ -185,6 +186,34 @@ inline double light_dark_best_open_loop(double g = 0.95) {
 
 using run_testing::RunSummary;
 using run_testing::summarise;
+
+// Runs 0 .. runs - 1 as `labecop-cli run` plays them at experiment seed 1 (run i seeded from
+// derive_seed(1, i)), `episodes` per step; a run that ends in error fails the test. `exits`
+// counts the runs that reached a terminal state.
+struct SeededRuns {
+  RunSummary summary;
+  int exits = 0;
+};
+inline SeededRuns run_cli_seeds(const Registry& registry, const Model& model,
+                                const std::string& solver, const Params& params, int runs,
+                                std::int64_t episodes) {
+  std::vector<double> returns;
+  double steps = 0;
+  SeededRuns out;
+  for (int i = 0; i < runs; ++i) {
+    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
+    auto planner = registry.make_planner(solver, model, params, RunSeeds::of(run_seed).planner);
+    SimOptions o;
+    o.budget.episodes = episodes;
+    const RunResult r = simulate_run(model, *planner, o, run_seed);
+    EXPECT_NE(r.terminal_reason, "error") << r.error;
+    returns.push_back(r.discounted_return);
+    steps += r.steps;
+    out.exits += r.terminal_reason == "terminal";
+  }
+  out.summary = summarise(returns, steps);
+  return out;
+}
 
 // Same actions and statistics, bit for bit (NaN equals NaN).
 inline void expect_identical_runs(const RunResult& a, const RunResult& b) {

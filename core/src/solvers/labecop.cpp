@@ -171,8 +171,15 @@ std::uint64_t LabecopPlanner::class_hash(std::uint32_t parent, std::span<const d
 }
 
 void LabecopPlanner::grow_table(Node& node) {
-  const std::size_t size = std::max<std::size_t>(8, 2 * node.table.size());
-  node.table.assign(size, 0);
+  node.table.resize(std::max<std::size_t>(8, 2 * node.table.size()));
+  rehash(node);
+}
+
+void LabecopPlanner::rehash(Node& node) {
+  // Re-inserts every class at the table's current size (grown, or parents renumbered by reuse).
+  const std::size_t size = node.table.size();
+  if (size == 0) return;
+  std::fill(node.table.begin(), node.table.end(), 0);
   const std::size_t mask = size - 1;
   for (std::size_t k = 0; k < node.parent.size(); ++k) {
     std::size_t i = class_hash(node.parent[k], stored_state(node.state[k])) & mask;

@@ -199,18 +199,6 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
   root_ended_ = 0;  // a kept episode goes on past the new root
 }
 
-void LabecopPlanner::rehash(Node& node) {
-  const std::size_t size = node.table.size();
-  if (size == 0) return;
-  std::fill(node.table.begin(), node.table.end(), 0);
-  const std::size_t mask = size - 1;
-  for (std::size_t k = 0; k < node.parent.size(); ++k) {
-    std::size_t i = class_hash(node.parent[k], stored_state(node.state[k])) & mask;
-    while (node.table[i] != 0) i = (i + 1) & mask;
-    node.table[i] = static_cast<std::uint32_t>(k + 1);
-  }
-}
-
 bool LabecopPlanner::take_reused(const ParticleBelief& belief, int steps_left) {
   if (!reuse_ready_) return false;
   reuse_ready_ = false;

@@ -32,21 +32,10 @@ TEST(PomcpPreferredSlow, RockSampleNearsThePublishedRangeAtTenThousandEpisodes) 
   p.set("preferred_actions", true);
   p.set("legal_actions", true);
   constexpr int kRuns = 10;
-  std::vector<double> returns;
-  double steps = 0;
-  int exits = 0;
-  for (int i = 0; i < kRuns; ++i) {
-    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
-    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
-    SimOptions o;
-    o.budget.episodes = 10000;
-    const RunResult r = simulate_run(*model, *planner, o, run_seed);
-    ASSERT_NE(r.terminal_reason, "error") << r.error;
-    returns.push_back(r.discounted_return);
-    steps += r.steps;
-    exits += r.terminal_reason == "terminal";
-  }
-  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  const tree_testing::SeededRuns runs =
+      tree_testing::run_cli_seeds(registry, *model, "pomcp", p, kRuns, 10000);
+  const tree_testing::RunSummary& s = runs.summary;
+  const int exits = runs.exits;
   std::printf(
       "POMCP RockSample, preferred + legal, c 20, 10000 episodes/step: %.2f +- %.2f over %d "
       "runs, %.1f steps, %d exits\n",

@@ -205,19 +205,9 @@ TEST(PomcpPreferred, TagReachesThePublishedLevelAtAThousandEpisodes) {
   p.set("discretisation.width", 1.0);
   p.set("preferred_actions", true);
   constexpr int kRuns = 20;
-  std::vector<double> returns;
-  double steps = 0;
-  for (int i = 0; i < kRuns; ++i) {
-    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
-    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
-    SimOptions o;
-    o.budget.episodes = 1000;
-    const RunResult r = simulate_run(*model, *planner, o, run_seed);
-    ASSERT_NE(r.terminal_reason, "error") << r.error;
-    returns.push_back(r.discounted_return);
-    steps += r.steps;
-  }
-  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  const tree_testing::SeededRuns runs =
+      tree_testing::run_cli_seeds(registry, *model, "pomcp", p, kRuns, 1000);
+  const tree_testing::RunSummary& s = runs.summary;
   std::printf("POMCP Tag, preferred actions, 1000 episodes/step: %.2f +- %.2f over %d runs\n",
               s.mean, s.ci95, s.runs);
   EXPECT_GT(s.mean - s.ci95, -10.0);
@@ -243,19 +233,9 @@ TEST(PomcpPreferred, RockSampleLegalActionsLiftPreferredPomcpAtAThousandEpisodes
   p.set("preferred_actions", true);
   p.set("legal_actions", true);
   constexpr int kRuns = 20;
-  std::vector<double> returns;
-  double steps = 0;
-  for (int i = 0; i < kRuns; ++i) {
-    const std::uint64_t run_seed = derive_seed(1, std::uint64_t(i));
-    auto planner = registry.make_planner("pomcp", *model, p, RunSeeds::of(run_seed).planner);
-    SimOptions o;
-    o.budget.episodes = 1000;
-    const RunResult r = simulate_run(*model, *planner, o, run_seed);
-    ASSERT_NE(r.terminal_reason, "error") << r.error;
-    returns.push_back(r.discounted_return);
-    steps += r.steps;
-  }
-  const tree_testing::RunSummary s = tree_testing::summarise(returns, steps);
+  const tree_testing::SeededRuns runs =
+      tree_testing::run_cli_seeds(registry, *model, "pomcp", p, kRuns, 1000);
+  const tree_testing::RunSummary& s = runs.summary;
   std::printf(
       "POMCP RockSample, preferred + legal actions, 1000 episodes/step: %.2f +- %.2f over %d "
       "runs, %.1f steps\n",
