@@ -22,11 +22,12 @@ if(Python3_Interpreter_FOUND AND TARGET labecop-cli AND LABECOP_WITH_LUA)
   endforeach()
 endif()
 
-# Shards (the GNU parallel recipe of docs/cluster.md), summarize and paired
-# comparisons.
+# Shards (the GNU parallel and Slurm recipes of docs/cluster.md; the Slurm
+# script runs with the environment Slurm sets, no Slurm needed), summarize and
+# paired comparisons.
 if(Python3_Interpreter_FOUND AND TARGET labecop-cli)
-  foreach(case parallel_recipe share_options summarize_checks paired_hand_made
-               summarize_no_runs)
+  foreach(case parallel_recipe slurm_recipe slurm_refusals share_options summarize_checks
+               paired_hand_made summarize_no_runs)
     add_test(NAME cli_shards_${case}
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_shards_test.py
                      $<TARGET_FILE:labecop-cli> ${CMAKE_SOURCE_DIR} ${case})

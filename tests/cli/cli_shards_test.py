@@ -88,6 +88,29 @@ def runs_by_key(rows):
     return out
 
 
+def unsharded(toml):
+    """run's JSON summary and its result file for the whole experiment."""
+    full = os.path.join(TMP, "full.jsonl")
+    whole = json.loads(run(toml, "--format", "json", "--out", full, "-q", expect=0).stdout)
+    return whole, full
+
+
+def require_union_is_unsharded(merged, whole, outdir, shards, full):
+    """The merged summary and the shards' records are the unsharded run's
+    (all but plan times), each run in exactly one shard."""
+    require(without_timing(merged) == without_timing(json.loads(json.dumps(whole))),
+            "the merged summary equals the unsharded one (all but plan times)")
+    per_shard = [runs_by_key(records(os.path.join(outdir, f"shard-{k}.jsonl")))
+                 for k in range(1, shards + 1)]
+    total = len(runs_by_key(records(full)))
+    require(sum(map(len, per_shard)) == total and len(set().union(*per_shard)) == total,
+            f"{shards} disjoint shards of {total} runs")
+    merged_runs = {}
+    for rows in per_shard:
+        merged_runs.update(rows)
+    require(merged_runs == runs_by_key(records(full)), "per-run records equal the unsharded ones")
+
+
 def case_parallel_recipe():
     # The recipe of docs/cluster.md, as a user runs it: 4 shards under GNU
     # parallel, then summarize. Debian's `parallel` is in scripts/setup.sh, so
@@ -95,8 +118,7 @@ def case_parallel_recipe():
     require(shutil.which("parallel") is not None,
             "GNU parallel is not installed (Debian package 'parallel', see scripts/setup.sh)")
     toml = write("sweep.toml", SWEEP)
-    full = os.path.join(TMP, "full.jsonl")
-    whole = json.loads(run(toml, "--format", "json", "--out", full, "-q", expect=0).stdout)
+    whole, full = unsharded(toml)
     outdir = os.path.join(TMP, "shards")
     env = dict(os.environ, LABECOP_CLI=CLI, JOBS="2")
     script = os.path.join(SOURCE, "scripts", "cluster", "parallel_shards.sh")
@@ -105,17 +127,7 @@ def case_parallel_recipe():
     require(p.returncode == 0, f"parallel_shards.sh exit {p.returncode}", p)
     with open(os.path.join(outdir, "summary.json")) as f:
         merged = json.load(f)
-    require(without_timing(merged) == without_timing(json.loads(json.dumps(whole))),
-            "the merged summary equals the unsharded one (all but plan times)")
-    # Each shard holds its own runs; together they are the unsharded ones.
-    shard_keys = [set(runs_by_key(records(os.path.join(outdir, f"shard-{k}.jsonl"))))
-                  for k in range(1, 5)]
-    require(sum(map(len, shard_keys)) == 28 and len(set().union(*shard_keys)) == 28,
-            "4 disjoint shards of 28 runs")
-    merged_runs = {}
-    for k in range(1, 5):
-        merged_runs.update(runs_by_key(records(os.path.join(outdir, f"shard-{k}.jsonl"))))
-    require(merged_runs == runs_by_key(records(full)), "per-run records equal the unsharded ones")
+    require_union_is_unsharded(merged, whole, outdir, 4, full)
     # summarize of the unsharded file prints what run printed.
     again = json.loads(run("summarize", full, "--format", "json", expect=0).stdout)
     require(again == whole, "summarize(full file) == run's JSON, plan times included")
@@ -273,6 +285,112 @@ def case_summarize_no_runs():
     require(j["paired"] == [], f"a pair without common runs is left out: {j['paired']}")
     csv = run("summarize", path, "--format", "csv", expect=0).stdout.splitlines()
     require(csv[2].startswith(",b,labecop,0,4,,,,"), f"b in CSV: {csv}")
+
+
+# The environment Slurm 22.05 gives the tasks of an array (checked on a real
+# Slurm, docs/cluster.md "Checking the Slurm recipe on one machine"): each
+# task's index, the array's smallest and largest index, its step and its size.
+SLURM_ARRAYS = {
+    "1-4": dict(ids=[1, 2, 3, 4], min=1, max=4, count=4, step=1),
+    "0-3": dict(ids=[0, 1, 2, 3], min=0, max=3, count=4, step=1),
+    "1-7:2": dict(ids=[1, 3, 5, 7], min=1, max=7, count=4, step=2),
+    "2-14:4": dict(ids=[2, 6, 10, 14], min=2, max=14, count=4, step=4),
+    # Lists with gaps: Slurm reports the first range's step.
+    "1,3,4": dict(ids=[1, 3, 4], min=1, max=4, count=3, step=1),
+    "0-2:2,3,6": dict(ids=[0, 2, 3, 6], min=0, max=6, count=4, step=2),
+}
+SLURM_SCRIPT = os.path.join(SOURCE, "scripts", "cluster", "slurm_array.sh")
+
+
+def slurm_task(array, task_id, args, cpus=None):
+    """slurm_array.sh as Slurm runs it for one task of `sbatch --array=ARRAY`."""
+    a = SLURM_ARRAYS[array]
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+    env.update(LABECOP_CLI=CLI, SLURM_ARRAY_JOB_ID="41", SLURM_JOB_ID=str(100 + task_id),
+               SLURM_ARRAY_TASK_ID=str(task_id), SLURM_ARRAY_TASK_MIN=str(a["min"]),
+               SLURM_ARRAY_TASK_MAX=str(a["max"]), SLURM_ARRAY_TASK_COUNT=str(a["count"]),
+               SLURM_ARRAY_TASK_STEP=str(a["step"]))
+    if cpus is not None:
+        env["SLURM_CPUS_PER_TASK"] = str(cpus)
+    return subprocess.run(["bash", SLURM_SCRIPT, *args], env=env, capture_output=True,
+                          text=True, timeout=120)
+
+
+def case_slurm_recipe():
+    # The Slurm recipe of docs/cluster.md without Slurm: every task of the
+    # array runs the script with the environment Slurm gives it, then
+    # summarize merges the shards as the afterok job does.
+    toml = write("sweep.toml", SWEEP)
+    whole, full = unsharded(toml)
+    for array, cpus in (("1-4", 2), ("0-3", None), ("1-7:2", 1), ("2-14:4", 3)):
+        outdir = os.path.join(TMP, "slurm-" + array.replace(":", "s"))
+        for task_id in SLURM_ARRAYS[array]["ids"]:
+            p = slurm_task(array, task_id, [toml, outdir], cpus)
+            require(p.returncode == 0 and p.stderr == "",
+                    f"--array={array} task {task_id}: exit {p.returncode}", p)
+        files = sorted(os.listdir(outdir))
+        require(files == [f"shard-{k}.jsonl" for k in range(1, 5)], f"--array={array}: {files}")
+        for k in range(1, 5):
+            [meta] = records(os.path.join(outdir, f"shard-{k}.jsonl"), "meta")
+            require(meta["share"]["shard"] == f"{k}/4", f"--array={array}: shard {k}/4")
+            require(meta["threads"] == (cpus or 1), f"--array={array}: threads = CPUs per task")
+        merged = json.loads(run("summarize", *[os.path.join(outdir, f) for f in files],
+                                "--format", "json", expect=0).stdout)
+        require_union_is_unsharded(merged, whole, outdir, 4, full)
+    # A requeued task (killed half-way, `scontrol requeue`) continues its
+    # shard: cut shard 2 after its first run record and a torn line, run the
+    # task again, and the shards are the unsharded run again.
+    outdir = os.path.join(TMP, "slurm-1-4")
+    path = os.path.join(outdir, "shard-2.jsonl")
+    with open(path) as f:
+        lines = f.readlines()
+    with open(path, "w") as f:
+        f.writelines(lines[:2])
+        f.write(lines[2][:20])
+    p = slurm_task("1-4", 2, [toml, outdir, "--threads", "1"], 2)
+    require(p.returncode == 0, "the requeued task", p)
+    metas = records(path, "meta")
+    require(len(metas) == 2 and metas[1]["resumed"] and metas[1]["threads"] == 1,
+            "the requeued task resumed its file (options after OUTDIR reach the CLI)")
+    merged = json.loads(run("summarize", *[os.path.join(outdir, f"shard-{k}.jsonl")
+                                           for k in range(1, 5)], "--format", "json",
+                            expect=0).stdout)
+    require_union_is_unsharded(merged, whole, outdir, 4, full)
+
+
+def case_slurm_refusals():
+    toml = write("sweep.toml", SWEEP)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+    usage = ("  sbatch --array=1-N scripts/cluster/slurm_array.sh FILE.toml OUTDIR "
+             "[labecop-cli run options...]\n")
+    # Not an array task (run by hand, or sbatch without --array): the usage.
+    p = subprocess.run(["bash", SLURM_SCRIPT, toml, os.path.join(TMP, "x")], env=env,
+                       capture_output=True, text=True, timeout=60)
+    require(p.returncode == 2 and p.stdout == "", f"no array: exit {p.returncode}", p)
+    require(p.stderr.startswith("slurm_array.sh: SLURM_ARRAY_TASK_ID is not set: submit this "
+                                "script with sbatch --array\n" + usage), "no array: the usage", p)
+    require("--dependency=afterok:JOBID" in p.stderr and "#" not in p.stderr, "the whole usage", p)
+    p = slurm_task("1-4", 1, [toml])
+    require(p.returncode == 2 and p.stderr.startswith(usage), "one argument: the usage", p)
+    # Lists with gaps cannot be numbered into shards: refused before running.
+    gap = ("slurm_array.sh: array task {} of an array with indices {} to {}, step {}, {} tasks: "
+           "the indices are not one evenly stepped range, so the task's shard cannot be told; "
+           "submit with --array=A-B or --array=A-B:S (a % limit is fine)\n")
+    for array, task_id in (("1,3,4", 1), ("1,3,4", 4), ("0-2:2,3,6", 3)):
+        a = SLURM_ARRAYS[array]
+        outdir = os.path.join(TMP, "gap")
+        p = slurm_task(array, task_id, [toml, outdir])
+        require(p.returncode == 2 and p.stderr == gap.format(task_id, a["min"], a["max"],
+                                                             a["step"], a["count"]),
+                f"--array={array} task {task_id} refused", p)
+        require(not os.path.exists(outdir), f"--array={array}: nothing written", p)
+    p = slurm_task("1-4", 2, [toml, os.path.join(TMP, "x")])
+    require(p.returncode == 0, "the same task with a regular array runs", p)
+    env.update(SLURM_ARRAY_TASK_ID="1", SLURM_ARRAY_TASK_MIN="1", SLURM_ARRAY_TASK_COUNT="4")
+    p = subprocess.run(["bash", SLURM_SCRIPT, toml, os.path.join(TMP, "y")], env=env,
+                       capture_output=True, text=True, timeout=60)
+    require(p.returncode == 2 and p.stderr == "slurm_array.sh: SLURM_ARRAY_TASK_MAX is not set: "
+            "the script needs the environment of an sbatch --array task\n", "no MAX", p)
 
 
 CASES = {name[5:]: fn for name, fn in globals().items() if name.startswith("case_")}
