@@ -298,14 +298,24 @@ SLURM_ARRAYS = {
     # Lists with gaps: Slurm reports the first range's step.
     "1,3,4": dict(ids=[1, 3, 4], min=1, max=4, count=3, step=1),
     "0-2:2,3,6": dict(ids=[0, 2, 3, 6], min=0, max=6, count=4, step=2),
+    "2,4": dict(ids=[2, 4], min=2, max=4, count=2, step=1),
 }
 SLURM_SCRIPT = os.path.join(SOURCE, "scripts", "cluster", "slurm_array.sh")
 
 
-def slurm_task(array, task_id, args, cpus=None):
-    """slurm_array.sh as Slurm runs it for one task of `sbatch --array=ARRAY`."""
+def outside_slurm():
+    """This process's environment without what Slurm or the user set for the script."""
+    return {k: v for k, v in os.environ.items()
+            if not k.startswith("SLURM_") and k not in ("LABECOP_SHARDS", "LABECOP_CLI")}
+
+
+def slurm_task(array, task_id, args, cpus=None, shards=None):
+    """slurm_array.sh as Slurm runs it for one task of `sbatch --array=ARRAY`
+    (with --export=ALL,LABECOP_SHARDS=shards when shards is given)."""
     a = SLURM_ARRAYS[array]
-    env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+    env = outside_slurm()
+    if shards is not None:
+        env["LABECOP_SHARDS"] = str(shards)
     env.update(LABECOP_CLI=CLI, SLURM_ARRAY_JOB_ID="41", SLURM_JOB_ID=str(100 + task_id),
                SLURM_ARRAY_TASK_ID=str(task_id), SLURM_ARRAY_TASK_MIN=str(a["min"]),
                SLURM_ARRAY_TASK_MAX=str(a["max"]), SLURM_ARRAY_TASK_COUNT=str(a["count"]),
@@ -356,11 +366,21 @@ def case_slurm_recipe():
                                            for k in range(1, 5)], "--format", "json",
                             expect=0).stdout)
     require_union_is_unsharded(merged, whole, outdir, 4, full)
+    # Shards 2 and 4 lost: --array=2,4 with the shard count runs them again.
+    for k in (2, 4):
+        os.remove(os.path.join(outdir, f"shard-{k}.jsonl"))
+    for task_id in (2, 4):
+        p = slurm_task("2,4", task_id, [toml, outdir], 1, shards=4)
+        require(p.returncode == 0 and p.stderr == "", f"--array=2,4 task {task_id}", p)
+    merged = json.loads(run("summarize", *[os.path.join(outdir, f"shard-{k}.jsonl")
+                                           for k in range(1, 5)], "--format", "json",
+                            expect=0).stdout)
+    require_union_is_unsharded(merged, whole, outdir, 4, full)
 
 
 def case_slurm_refusals():
     toml = write("sweep.toml", SWEEP)
-    env = {k: v for k, v in os.environ.items() if not k.startswith("SLURM_")}
+    env = outside_slurm()
     usage = ("  sbatch --array=1-N scripts/cluster/slurm_array.sh FILE.toml OUTDIR "
              "[labecop-cli run options...]\n")
     # Not an array task (run by hand, or sbatch without --array): the usage.
@@ -375,7 +395,8 @@ def case_slurm_refusals():
     # Lists with gaps cannot be numbered into shards: refused before running.
     gap = ("slurm_array.sh: array task {} of an array with indices {} to {}, step {}, {} tasks: "
            "the indices are not one evenly stepped range, so the task's shard cannot be told; "
-           "submit with --array=A-B or --array=A-B:S (a % limit is fine)\n")
+           "submit with --array=A-B or --array=A-B:S (a % limit is fine), or give the shard "
+           "count (--export=ALL,LABECOP_SHARDS=N) to make the indices the shard numbers\n")
     for array, task_id in (("1,3,4", 1), ("1,3,4", 4), ("0-2:2,3,6", 3)):
         a = SLURM_ARRAYS[array]
         outdir = os.path.join(TMP, "gap")
@@ -386,6 +407,15 @@ def case_slurm_refusals():
         require(not os.path.exists(outdir), f"--array={array}: nothing written", p)
     p = slurm_task("1-4", 2, [toml, os.path.join(TMP, "x")])
     require(p.returncode == 0, "the same task with a regular array runs", p)
+    # With the shard count, an index is a shard number: 1 to N, nothing else.
+    for task_id, shards, message in (
+            (5, "4", "array task 5: with LABECOP_SHARDS=4 the indices are shard numbers, 1 to 4"),
+            (0, "4", "array task 0: with LABECOP_SHARDS=4 the indices are shard numbers, 1 to 4"),
+            (1, "four", "LABECOP_SHARDS is 'four', not a number")):
+        p = slurm_task("0-3" if task_id == 0 else "1-4", task_id, [toml, os.path.join(TMP, "z")],
+                       shards=shards)
+        require(p.returncode == 2 and p.stderr == f"slurm_array.sh: {message}\n",
+                f"LABECOP_SHARDS={shards}, task {task_id} refused", p)
     env.update(SLURM_ARRAY_TASK_ID="1", SLURM_ARRAY_TASK_MIN="1", SLURM_ARRAY_TASK_COUNT="4")
     p = subprocess.run(["bash", SLURM_SCRIPT, toml, os.path.join(TMP, "y")], env=env,
                        capture_output=True, text=True, timeout=60)
