@@ -79,7 +79,6 @@ struct StructVersions;
   };
 LBC_STRUCT_VERSION_1(lbc_model_info)
 LBC_STRUCT_VERSION_1(lbc_budget)
-LBC_STRUCT_VERSION_1(lbc_plan_stats)
 LBC_STRUCT_VERSION_1(lbc_belief_info)
 LBC_STRUCT_VERSION_1(lbc_run_stats)
 LBC_STRUCT_VERSION_1(lbc_result_row)
@@ -87,6 +86,21 @@ LBC_STRUCT_VERSION_1(lbc_registry_entry)
 LBC_STRUCT_VERSION_1(lbc_param_info)
 LBC_STRUCT_VERSION_1(lbc_model_callbacks)
 #undef LBC_STRUCT_VERSION_1
+
+// The end of a struct's last version-1 field, rounded up to the struct's alignment:
+// the first version's sizeof, whatever the compiler pads.
+constexpr std::size_t first_version_size(std::size_t last_field_end, std::size_t align) {
+  return (last_field_end + align - 1) / align * align;
+}
+
+// Version 2 appended reused_episodes (docs/c-api.md, "Struct versions").
+template <>
+struct StructVersions<lbc_plan_stats> {
+  static constexpr const char* name = "lbc_plan_stats";
+  static constexpr std::size_t first_size = first_version_size(
+      offsetof(lbc_plan_stats, num_actions) + sizeof(int), alignof(lbc_plan_stats));
+  static constexpr std::size_t current_size = sizeof(lbc_plan_stats);
+};
 
 // LBC_OK when `size` is a version of T that this library handles, else
 // LBC_EINVAL with a message that starts with `fn` and says which way it is off.

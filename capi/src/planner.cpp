@@ -161,6 +161,7 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
       stats->plan_time_s = 0.0;
       stats->max_depth_reached = 0;
       stats->fallback_action = 0;
+      if (has_field(stats, &lbc_plan_stats::reused_episodes)) stats->reused_episodes = 0;
       for (std::size_t a = 0; a < capacity && a < static_cast<std::size_t>(n); ++a) {
         if (root_q) root_q[a] = NAN;
         if (root_weight) root_weight[a] = 0.0;
@@ -174,6 +175,9 @@ LBC_API int lbc_planner_get_stats(const lbc_planner* planner, lbc_plan_stats* st
     stats->plan_time_s = s.plan_time_s;
     stats->max_depth_reached = s.max_depth_reached;
     stats->fallback_action = s.fallback_action ? 1 : 0;
+    // A version-1 caller's struct ends before the field: nothing past its struct_size is written.
+    if (has_field(stats, &lbc_plan_stats::reused_episodes))
+      stats->reused_episodes = s.reused_episodes;
     if ((root_q || root_weight) && capacity < static_cast<std::size_t>(n))
       return set_error(LBC_EBUFSIZE, "lbc_planner_get_stats: capacity " + std::to_string(capacity) +
                                          " < num_actions " + std::to_string(n));

@@ -34,6 +34,9 @@ SAME_PLACE(lbc_plan_stats, max_depth_reached);
 SAME_PLACE(lbc_plan_stats, fallback_action);
 SAME_PLACE(lbc_plan_stats, num_actions);
 NOT_SMALLER(lbc_plan_stats);
+/* Version 2 appended reused_episodes after every version-1 byte. */
+_Static_assert(offsetof(lbc_plan_stats, reused_episodes) >= sizeof(lbc_plan_stats_v1),
+               "lbc_plan_stats.reused_episodes overlaps version 1");
 SAME_PLACE(lbc_belief_info, particles);
 SAME_PLACE(lbc_belief_info, state_dim);
 SAME_PLACE(lbc_belief_info, ess);
@@ -220,6 +223,90 @@ static void test_planner_structs(const lbc_model* m) {
   lbc_planner_free(q);
 }
 
+/* Plans two steps of a real LightDark1D run with LABECOP's episode reuse on and reads
+   the statistics with a version-1 struct (no reused_episodes: nothing past it is written)
+   and with today's (version 2: the kept episodes). */
+static void plan_two_steps(lbc_planner* p, const lbc_model* m) {
+  lbc_rng* world = NULL;
+  CHECK_OK(lbc_rng_create(&world, 11));
+  CHECK_OK(lbc_planner_reset(p, 200));
+  double s[1], s2[1], o[1];
+  CHECK_OK(lbc_model_sample_initial_state(m, world, s, 1));
+  lbc_budget budget;
+  CHECK_OK(lbc_budget_init(&budget, sizeof budget));
+  budget.episodes = 300;
+  int a = -1;
+  CHECK_OK(lbc_planner_plan(p, &budget, &a));
+  CHECK_OK(lbc_model_step(m, s, 1, a, world, s2, 1, o, 1, NULL, NULL));
+  CHECK_OK(lbc_planner_update(p, a, o, 1));
+  CHECK_OK(lbc_planner_plan(p, &budget, &a));
+  lbc_rng_free(world);
+}
+
+static void test_plan_stats_versions(const lbc_model* m) {
+  /* Before any plan the field is written as 0 too. */
+  lbc_planner* p = NULL;
+  CHECK_OK(lbc_planner_create(&p, m, "labecop",
+                              "c = 20.0\nreuse_episodes = true\nmin_reuse_ess = 0", 7));
+  lbc_plan_stats now;
+  CHECK_OK(lbc_plan_stats_init(&now, sizeof now));
+  CHECK(now.struct_size == sizeof(lbc_plan_stats) && now.reused_episodes == 0);
+  now.reused_episodes = -5;
+  CHECK_OK(lbc_planner_get_stats(p, &now, NULL, NULL, 0));
+  CHECK(now.action == -1 && now.reused_episodes == 0);
+
+  plan_two_steps(p, m);
+  CHECK_OK(lbc_planner_get_stats(p, &now, NULL, NULL, 0));
+  CHECK(now.episodes == 300);
+  /* The kept part of the first step's 300 episodes: some, never all (some took other
+     actions first). */
+  CHECK(now.reused_episodes > 0 && now.reused_episodes < 300);
+
+  BOXED(lbc_plan_stats) old;
+  memset(&old, kCanary, sizeof old);
+  CHECK_OK(lbc_plan_stats_init((lbc_plan_stats*)&old.v, sizeof old.v));
+  CHECK(old.v.struct_size == sizeof(lbc_plan_stats_v1));
+  CHECK(untouched(old.tail, kTail));
+  CHECK_OK(lbc_planner_get_stats(p, (lbc_plan_stats*)&old.v, NULL, NULL, 0));
+  CHECK(old.v.action == now.action && old.v.episodes == now.episodes &&
+        old.v.max_depth_reached == now.max_depth_reached && old.v.num_actions == 5);
+  CHECK(untouched(old.tail, kTail));
+
+  /* Too large (a newer header) and too small (ends inside version 1): refused, untouched. */
+  unsigned char buf[256];
+  const size_t newer = sizeof(lbc_plan_stats) + 8;
+  const size_t between = offsetof(lbc_plan_stats, num_actions);
+  memset(buf, kCanary, sizeof buf);
+  CHECK_FAILS_WITH(
+      lbc_plan_stats_init((lbc_plan_stats*)buf, newer), LBC_EINVAL,
+      newer_message("lbc_plan_stats_init", "lbc_plan_stats", newer, sizeof(lbc_plan_stats)));
+  CHECK_FAILS_WITH(
+      lbc_plan_stats_init((lbc_plan_stats*)buf, between), LBC_EINVAL,
+      older_message("lbc_plan_stats_init", "lbc_plan_stats", between, sizeof(lbc_plan_stats_v1)));
+  CHECK(untouched(buf, sizeof buf));
+  now.struct_size = (uint32_t)newer;
+  now.episodes = -1;
+  CHECK_FAILS_WITH(
+      lbc_planner_get_stats(p, &now, NULL, NULL, 0), LBC_EINVAL,
+      newer_message("lbc_planner_get_stats", "lbc_plan_stats", newer, sizeof(lbc_plan_stats)));
+  CHECK(now.episodes == -1);
+  now.struct_size = (uint32_t)between;
+  CHECK_FAILS_WITH(
+      lbc_planner_get_stats(p, &now, NULL, NULL, 0), LBC_EINVAL,
+      older_message("lbc_planner_get_stats", "lbc_plan_stats", between, sizeof(lbc_plan_stats_v1)));
+  CHECK(now.episodes == -1);
+  lbc_planner_free(p);
+
+  /* Another solver keeps nothing: 0. */
+  CHECK_OK(lbc_planner_create(&p, m, "pomcp", NULL, 7));
+  plan_two_steps(p, m);
+  CHECK_OK(lbc_plan_stats_init(&now, sizeof now));
+  now.reused_episodes = -5;
+  CHECK_OK(lbc_planner_get_stats(p, &now, NULL, NULL, 0));
+  CHECK(now.episodes == 300 && now.reused_episodes == 0);
+  lbc_planner_free(p);
+}
+
 static int progress_calls = 0;
 
 /* A callback compiled against version 1 reads only version 1's fields. */
@@ -332,6 +419,7 @@ int main(void) {
   CHECK_OK(lbc_model_create(&m, "light_dark_1d", "max_steps = 40"));
   test_model_info(m);
   test_planner_structs(m);
+  test_plan_stats_versions(m);
   lbc_model_free(m);
   test_experiment_structs();
   if (failures) fprintf(stderr, "%d check(s) failed\n", failures);

@@ -80,6 +80,7 @@ class ScenarioTest(unittest.TestCase):
         action = planner.plan(episodes=400)
         stats = planner.stats()
         self.assertEqual((stats.action, stats.episodes), (action, 400))
+        self.assertEqual(stats.reused_episodes, 0)  # only LABECOP's episode reuse keeps any
         self.assertEqual(len(stats.root_q), 5)
         self.assertEqual(stats.root_q.index(max(q for q in stats.root_q if not math.isnan(q))),
                          action)
@@ -93,6 +94,25 @@ class ScenarioTest(unittest.TestCase):
         self.assertAlmostEqual(sum(b.weights()), 1.0, 12)
         self.assertAlmostEqual(b.weights()[1], 0.75, 12)
         self.assertAlmostEqual(planner.ess(), 1.6, 12)  # 1 / (1/16 + 9/16)
+
+    def test_reused_episodes(self):
+        # LABECOP with episode reuse (docs/solvers.md §LABECOP.8): the second plan starts from
+        # part of the first one's 300 episodes, those that took the executed action first.
+        model = labecop.Model.scenario("light_dark_1d")
+        planner = labecop.Planner(model, "labecop", seed=7, c=20.0, reuse_episodes=True,
+                                  min_reuse_ess=0.0)
+        world = labecop.Rng(11)
+        planner.reset(200)
+        state = model.sample_initial_state(world)
+        action = planner.plan(episodes=300)
+        self.assertEqual(planner.stats().reused_episodes, 0)
+        planner.update(action, model.step(state, action, world).obs)
+        planner.plan(episodes=300)
+        stats = planner.stats()
+        self.assertEqual(stats.episodes, 300)
+        self.assertGreater(stats.reused_episodes, 0)
+        self.assertLess(stats.reused_episodes, 300)
+        self.assertIsInstance(stats.reused_episodes, int)
 
     def test_registry(self):
         registry = labecop.registry()

@@ -74,7 +74,8 @@ class PlanStats(ctypes.Structure):
     _fields_ = [("struct_size", ctypes.c_uint32), ("action", ctypes.c_int),
                 ("episodes", ctypes.c_int64), ("terminal_samples", ctypes.c_int64),
                 ("plan_time_s", ctypes.c_double), ("max_depth_reached", ctypes.c_int),
-                ("fallback_action", ctypes.c_int), ("num_actions", ctypes.c_int)]
+                ("fallback_action", ctypes.c_int), ("num_actions", ctypes.c_int),
+                ("reused_episodes", ctypes.c_int64)]  # struct version 2
 
 
 class BeliefInfo(ctypes.Structure):

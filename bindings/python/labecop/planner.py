@@ -21,6 +21,9 @@ class PlanStats:
     fallback_action: bool
     root_q: list
     root_weight: list
+    # Stored episodes kept from the previous step by LABECOP's episode reuse (on top of
+    # `episodes`); 0 for other solvers. Last, with a default, so positional use still works.
+    reused_episodes: int = 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -85,7 +88,8 @@ class Planner(OwnedHandle):
         q, w = (ctypes.c_double * n)(), (ctypes.c_double * n)()
         check(L.lib.lbc_planner_get_stats(self.handle, ctypes.byref(stats), q, w, n))
         return PlanStats(stats.action, stats.episodes, stats.terminal_samples, stats.plan_time_s,
-                         stats.max_depth_reached, bool(stats.fallback_action), list(q), list(w))
+                         stats.max_depth_reached, bool(stats.fallback_action), list(q), list(w),
+                         stats.reused_episodes)
 
     def _belief_info(self):
         info = L.init(L.BeliefInfo, L.lib.lbc_belief_info_init)

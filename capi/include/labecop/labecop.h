@@ -343,6 +343,11 @@ typedef struct lbc_plan_stats {
   int max_depth_reached; /* deepest belief depth (root = 1) */
   int fallback_action;   /* 1 when no episode informed the choice */
   int num_actions;       /* the length root_q and root_weight need */
+  /* Struct version 2 (after 0.1.0): the stored episodes the plan started
+     from, kept from the previous step by LABECOP's episode reuse
+     (reuse_episodes = true); 0 for every other solver. Not written when the
+     caller's struct_size ends before it (a version-1 struct). */
+  int64_t reused_episodes;
 } lbc_plan_stats;
 
 LBC_API int lbc_plan_stats_init(lbc_plan_stats* stats, size_t size);
