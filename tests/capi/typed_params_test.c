@@ -40,16 +40,17 @@ static void test_labecop_parameters(void) {
                                 "c_rel",
                                 "merge_histories",
                                 "reuse_episodes",
-                                "min_reuse_ess"};
-  static const int types[] = {LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_STRING,
-                              LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,  LBC_PARAM_REAL,
-                              LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,
-                              LBC_PARAM_BOOLEAN, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL};
+                                "min_reuse_ess",
+                                "max_reused_episodes"};
+  static const int types[] = {
+      LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_STRING,  LBC_PARAM_BOOLEAN, LBC_PARAM_STRING,
+      LBC_PARAM_REAL,    LBC_PARAM_INTEGER, LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,    LBC_PARAM_BOOLEAN,
+      LBC_PARAM_BOOLEAN, LBC_PARAM_REAL,    LBC_PARAM_INTEGER};
   static const char* defaults[] = {
       "-1.0", "0",    "\"bellman_max\"", "true", "\"max_q\"", "inf", "0", "true",
-      "0.5",  "true", "false",           "10.0"};
-  CHECK(e.num_params == 12);
-  for (size_t i = 0; i < 12 && i < e.num_params; ++i) {
+      "0.5",  "true", "false",           "10.0", "-1"};
+  CHECK(e.num_params == 13);
+  for (size_t i = 0; i < 13 && i < e.num_params; ++i) {
     const lbc_param_info p = param_of(LBC_REGISTRY_SOLVERS, "labecop", i);
     printf("  %-22s type %d default %s\n", p.name, p.type, p.default_text);
     CHECK(strcmp(p.name, names[i]) == 0);
@@ -117,8 +118,8 @@ static void test_registry_errors(void) {
   CHECK_FAILS_WITH(lbc_registry_find(LBC_REGISTRY_SOLVERS, "labecopp", &n), LBC_ENOTFOUND,
                    "unknown solver 'labecopp'; did you mean 'labecop'? (valid solvers: labecop, "
                    "pomcpow, pomcp, abt, despot)");
-  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 12, &p), LBC_EINVAL,
-                   "lbc_registry_get_param: parameter index 12 >= the 12 parameters of 'labecop'");
+  CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 0, 13, &p), LBC_EINVAL,
+                   "lbc_registry_get_param: parameter index 13 >= the 13 parameters of 'labecop'");
   CHECK_FAILS_WITH(lbc_registry_get_param(LBC_REGISTRY_SOLVERS, 5, 0, &p), LBC_EINVAL,
                    "lbc_registry_get_param: entry index 5 >= 5 entries of kind 1");
 }

@@ -640,7 +640,12 @@ const ParamBinder<LabecopOptions>& labecop_params() {
           .real(&LabecopOptions::min_reuse_ess, "min_reuse_ess",
                 "with reuse_episodes: keep nothing when the kept episodes' effective sample "
                 "size is below this",
-                0.0);
+                0.0)
+          .integer(&LabecopOptions::max_reused_episodes, "max_reused_episodes",
+                   "with reuse_episodes: thin the kept episodes to at most this many by "
+                   "systematic resampling (-1: the fresh episodes of the step just planned; "
+                   "0: no cap)",
+                   LabecopOptions::kCapFreshEpisodes);
   return binder;
 }
 

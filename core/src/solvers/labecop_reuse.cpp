@@ -10,11 +10,13 @@
 
 #include "labecop/error.hpp"
 #include "labecop/solvers/labecop.hpp"
+#include "labecop_kernels.hpp"
 
 namespace labecop {
 
 namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+constexpr std::uint32_t kDroppedClass = std::numeric_limits<std::uint32_t>::max();
 
 // Identifies the belief update() prepared the store for: plan() on any other one starts afresh.
 std::uint64_t belief_fingerprint(const ParticleBelief& b) {
@@ -66,7 +68,15 @@ void LabecopPlanner::update(int action, std::span<const double> o, const Particl
   for (double x : lw) mean_w0 += std::exp(x - lw_top);
   mean_w0 /= static_cast<double>(lw.size());
   // w0_k = ESS · m · exp(lw_k - top) / sum1, in logs.
-  rebuild_from(v, updated, std::log(reuse_ess_ * mean_w0) - std::log(sum1) - top);
+  const double log_scale = std::log(reuse_ess_ * mean_w0) - std::log(sum1) - top;
+  // Step 8: over the cap, systematic resampling of the kept units (docs/solvers.md §LABECOP.8).
+  const std::int64_t cap = options_.max_reused_episodes == LabecopOptions::kCapFreshEpisodes
+                               ? stats_.episodes
+                               : options_.max_reused_episodes;
+  reuse_before_cap_ = static_cast<std::size_t>(sum_kept(vn));
+  const bool thin = cap > 0 && sum_kept(vn) > static_cast<double>(cap);
+  if (thin) thin_units(v, log_scale, std::log(reuse_ess_ * mean_w0), cap);
+  rebuild_from(v, updated, log_scale, thin);
 
   reuse_ready_ = true;
   reuse_fingerprint_ = belief_fingerprint(updated);
@@ -94,7 +104,115 @@ double LabecopPlanner::reuse_log_weights(const Node& v, int action, std::span<co
   return top;
 }
 
-void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale) {
+double LabecopPlanner::sum_kept(const Node& v) const {
+  double kept = 0.0;
+  for (std::size_t k = 0; k < v.parent.size(); ++k)
+    if (reuse_logw_[k] != kNegInf) kept += v.count[k] - v.ended[k];
+  return kept;
+}
+
+void LabecopPlanner::thin_units(std::int32_t v, double log_scale, double log_total,
+                                std::int64_t cap) {
+  // The units are the classes of v's children: one episode each without merging, else the
+  // episodes with identical histories down to them, which the store cannot tell apart (their
+  // values are summed), so a unit is kept or dropped whole. A unit of count n and per-episode
+  // weight w gets m of the cap's equally spaced points over the units' mass; kept (m > 0), its
+  // episodes get w' = m · W / (cap · n), so E[n w'] = n w and Σ n w' = W, the kept mass.
+  const Node& vn = nodes_[static_cast<std::size_t>(v)];
+  unit_base_.assign(static_cast<std::size_t>(num_actions_) + 1, 0);
+  unit_mass_.clear();
+  for (std::size_t a = 0; a < vn.child.size(); ++a) {
+    if (vn.child[a] >= 0) {
+      const Node& c = nodes_[static_cast<std::size_t>(vn.child[a])];
+      for (std::size_t j = 0; j < c.parent.size(); ++j)  // n w / W
+        unit_mass_.push_back(c.count[j] *
+                             std::exp(reuse_logw_[c.parent[j]] + log_scale - log_total));
+    }
+    unit_base_[a + 1] = unit_mass_.size();
+  }
+  unit_log_w0_.assign(unit_mass_.size(), kNegInf);
+  double total = 0.0;
+  for (double x : unit_mass_) total += x;
+  const double points = static_cast<double>(cap), step = total / points, u = rng_.uniform();
+  const double log_point = log_total - std::log(points);  // W / cap
+  double cum = 0.0, taken = 0.0;
+  for (std::size_t a = 0; a < vn.child.size(); ++a) {
+    if (vn.child[a] < 0) continue;
+    const Node& c = nodes_[static_cast<std::size_t>(vn.child[a])];
+    for (std::size_t j = 0; j < c.parent.size(); ++j) {
+      const std::size_t i = unit_base_[a] + j;
+      cum += unit_mass_[i];
+      // Points (u + t) · step below cum; the last unit takes what rounding left over.
+      double m = i + 1 == unit_mass_.size() ? points - taken
+                                            : std::min(points, std::ceil(cum / step - u)) - taken;
+      m = std::max(0.0, m);
+      taken += m;
+      if (m > 0.0) unit_log_w0_[i] = std::log(m / c.count[j]) + log_point;
+    }
+  }
+}
+
+void LabecopPlanner::keep_classes(std::int32_t v, bool thin) {
+  // Per old node of v's subtree, the new index of each class, or kDroppedClass. Without
+  // thinning every class is kept; with it, the units without a point and all below them go.
+  class_base_.assign(num_nodes_ + 1, 0);
+  class_new_.clear();
+  kept_classes_.assign(num_nodes_, 0);
+  for (const std::int32_t u : node_order_) {
+    const Node& n = nodes_[static_cast<std::size_t>(u)];
+    class_base_[static_cast<std::size_t>(u)] = class_new_.size();
+    const bool unit = n.parent_node == v;
+    const std::size_t pb = class_base_[static_cast<std::size_t>(n.parent_node)];
+    std::uint32_t kept = 0;
+    for (std::size_t k = 0; k < n.parent.size(); ++k) {
+      bool keep = true;
+      if (thin)
+        keep = unit
+                   ? unit_log_w0_[unit_base_[static_cast<std::size_t>(n.via_action)] + k] != kNegInf
+                   : class_new_[pb + n.parent[k]] != kDroppedClass;
+      class_new_.push_back(keep ? kept++ : kDroppedClass);
+    }
+    kept_classes_[static_cast<std::size_t>(u)] = kept;
+  }
+}
+
+void LabecopPlanner::compact_classes(Node& n, std::span<const std::uint32_t> remap) {
+  // Moves the kept classes to their new indices, in order (so remap is increasing).
+  constexpr std::size_t lanes = kernels::kPredLanes;
+  const std::size_t block = kernels::pred_block(obs_dim_);
+  std::size_t kept = 0;
+  n.all_pred_ok = true;
+  n.unit_count = true;
+  n.ended_classes.clear();
+  for (std::size_t k = 0; k < remap.size(); ++k) {
+    if (remap[k] == kDroppedClass) continue;
+    const std::size_t to = kept++;
+    n.parent[to] = n.parent[k];
+    n.state[to] = n.state[k];
+    n.count[to] = n.count[k];
+    n.ended[to] = n.ended[k];
+    n.parent_value[to] = n.parent_value[k];
+    n.pred_ok[to] = n.pred_ok[k];
+    for (std::size_t row = 0; row < 2 * obs_dim_ + 1; ++row)
+      n.pred[(to / lanes) * block + row * lanes + to % lanes] =
+          n.pred[(k / lanes) * block + row * lanes + k % lanes];
+    n.all_pred_ok = n.all_pred_ok && n.pred_ok[to] != 0;
+    if (n.count[to] > 1.0) n.unit_count = false;
+    if (n.ended[to] > 0.0) n.ended_classes.push_back(static_cast<std::uint32_t>(to));
+  }
+  for (auto* v : {&n.count, &n.ended, &n.parent_value}) v->resize(kept);
+  n.parent.resize(kept);
+  n.state.resize(kept);
+  n.pred_ok.resize(kept);
+  // Whole blocks; the lanes past the last class are zero so the kernels read finite values.
+  n.pred.resize((kept + lanes - 1) / lanes * block);
+  for (std::size_t k = kept; k % lanes != 0; ++k)
+    for (std::size_t row = 0; row < 2 * obs_dim_ + 1; ++row)
+      n.pred[(k / lanes) * block + row * lanes + k % lanes] = 0.0;
+}
+
+void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale,
+                                  bool thin) {
   // Step 5-6: the new root's classes are the particles of `updated`, then the kept classes of
   // v (their states: s_2 of the kept episodes) with w0_k; v's subtree moves up one depth.
   const Node& vn = nodes_[static_cast<std::size_t>(v)];
@@ -111,26 +229,45 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
   reused_root_log_w0_.clear();
   reused_root_states_.clear();
   class_map_.assign(vn.parent.size(), 0);
-  for (std::size_t k = 0; k < vn.parent.size(); ++k) {
-    if (reuse_logw_[k] == kNegInf) continue;
-    class_map_[k] = static_cast<std::uint32_t>(particles + reused_root_log_w0_.size());
-    reused_root_log_w0_.push_back(reuse_logw_[k] + log_scale);
-    const auto s = stored_state(vn.state[k]);
+  const auto add_root = [&](double log_w0, std::uint32_t state) {
+    reused_root_log_w0_.push_back(log_w0);
+    const auto s = stored_state(state);
     reused_root_states_.insert(reused_root_states_.end(), s.begin(), s.end());
+  };
+  if (!thin) {
+    for (std::size_t k = 0; k < vn.parent.size(); ++k) {
+      if (reuse_logw_[k] == kNegInf) continue;
+      class_map_[k] = static_cast<std::uint32_t>(particles + reused_root_log_w0_.size());
+      add_root(reuse_logw_[k] + log_scale, vn.state[k]);
+    }
+  } else {
+    // One root class per kept unit, its state the unit's s_2: units from one class of v got
+    // different weights.
+    for (std::size_t a = 0; a < vn.child.size(); ++a) {
+      if (vn.child[a] < 0) continue;
+      const Node& c = nodes_[static_cast<std::size_t>(vn.child[a])];
+      for (std::size_t j = 0; j < c.parent.size(); ++j)
+        if (const double w = unit_log_w0_[unit_base_[a] + j]; w != kNegInf)
+          add_root(w, vn.state[c.parent[j]]);
+    }
   }
   root_log_w0_.insert(root_log_w0_.end(), reused_root_log_w0_.begin(), reused_root_log_w0_.end());
   root_states_.insert(root_states_.end(), reused_root_states_.begin(), reused_root_states_.end());
 
-  // Breadth-first order of v's subtree without v: node_order_[i] becomes node i + 1.
+  // Breadth-first order of v's subtree without v and without the nodes thinning emptied:
+  // node_order_[i] becomes node i + 1.
   node_map_.assign(num_nodes_, -1);
   node_order_.clear();
   for (const std::int32_t c : vn.child)
     if (c >= 0) node_order_.push_back(c);
-  for (std::size_t i = 0; i < node_order_.size(); ++i) {
-    node_map_[static_cast<std::size_t>(node_order_[i])] = static_cast<std::int32_t>(i + 1);
+  for (std::size_t i = 0; i < node_order_.size(); ++i)
     for (const std::int32_t c : nodes_[static_cast<std::size_t>(node_order_[i])].child)
       if (c >= 0) node_order_.push_back(c);
-  }
+  keep_classes(v, thin);
+  std::erase_if(node_order_,
+                [&](std::int32_t u) { return kept_classes_[static_cast<std::size_t>(u)] == 0; });
+  for (std::size_t i = 0; i < node_order_.size(); ++i)
+    node_map_[static_cast<std::size_t>(node_order_[i])] = static_cast<std::int32_t>(i + 1);
   const std::size_t kept_nodes = node_order_.size() + 1;
   if (spare_nodes_.size() < kept_nodes) spare_nodes_.resize(kept_nodes);
   // The new root: an empty node 0 (its classes are root_log_w0_).
@@ -143,26 +280,50 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
     const bool below_v = nodes_[old].parent_node == v;
     Node& n = spare_nodes_[i + 1];
     std::swap(n, nodes_[old]);  // keeps both buffers' capacity for later steps
-    n.depth -= 1;               // never past the new depth limit: see docs/solvers.md §LABECOP.8
+    const std::span<const std::uint32_t> remap(class_new_.data() + class_base_[old],
+                                               n.parent.size());
+    if (thin) {
+      // Parent classes first, while the parent node still has its old numbering in class_new_.
+      if (below_v) {
+        for (std::uint32_t& p : n.parent) p = 0;  // set below, per kept unit
+      } else {
+        const std::size_t pb = class_base_[static_cast<std::size_t>(n.parent_node)];
+        for (std::uint32_t& p : n.parent)
+          if (class_new_[pb + p] != kDroppedClass) p = class_new_[pb + p];
+      }
+      compact_classes(n, remap);
+    }
+    n.depth -= 1;  // never past the new depth limit: see docs/solvers.md §LABECOP.8
     n.parent_node = below_v ? 0 : node_map_[static_cast<std::size_t>(n.parent_node)];
     for (std::int32_t& c : n.child)
-      if (c >= 0) c = node_map_[static_cast<std::size_t>(c)];
+      if (c >= 0) c = node_map_[static_cast<std::size_t>(c)];  // -1 if thinning emptied it
     for (std::uint32_t& id : n.state) {
       const auto s = stored_state(id);
       id = static_cast<std::uint32_t>(spare_arena_.size() / dim_);
       spare_arena_.insert(spare_arena_.end(), s.begin(), s.end());
     }
     if (below_v) {
-      root.child[static_cast<std::size_t>(n.via_action)] = static_cast<std::int32_t>(i + 1);
-      for (std::uint32_t& p : n.parent) p = class_map_[p];
+      const auto a = static_cast<std::size_t>(n.via_action);
+      root.child[a] = static_cast<std::int32_t>(i + 1);
+      if (!thin) {
+        for (std::uint32_t& p : n.parent) p = class_map_[p];
+      } else {
+        // The kept units in the order the root classes were made (action, then class).
+        std::uint32_t first = static_cast<std::uint32_t>(particles);
+        for (std::size_t b = 0; b < a; ++b)
+          for (std::size_t j = unit_base_[b]; j < unit_base_[b + 1]; ++j)
+            first += unit_log_w0_[j] != kNegInf ? 1 : 0;
+        for (std::size_t j = 0; j < n.parent.size(); ++j)
+          n.parent[j] = first + static_cast<std::uint32_t>(j);
+      }
     }
   }
   std::swap(nodes_, spare_nodes_);
   std::swap(arena_, spare_arena_);
   num_nodes_ = kept_nodes;
   if (options_.merge_histories)
-    for (std::size_t u = 1; u < num_nodes_; ++u)
-      if (nodes_[u].parent_node == 0) rehash(nodes_[u]);  // their parent classes changed
+    for (std::size_t u = 1; u < num_nodes_; ++u)  // their parent classes (or classes) changed
+      if (thin || nodes_[u].parent_node == 0) rehash(nodes_[u]);
 
   // The kept episodes, in their old order; each one's w0 is that of its new root class.
   spare_log_w0_.clear();
@@ -171,6 +332,7 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
     if (e.node >= node_map_.size() || node_map_[e.node] < 0) continue;
     std::size_t u = static_cast<std::size_t>(node_map_[e.node]);
     std::uint32_t k = e.cls;
+    if (thin && (k = class_new_[class_base_[e.node] + e.cls]) == kDroppedClass) continue;
     spare_end_.push_back({static_cast<std::uint32_t>(u), k});
     for (; nodes_[u].parent_node != 0; u = static_cast<std::size_t>(nodes_[u].parent_node))
       k = nodes_[u].parent[k];

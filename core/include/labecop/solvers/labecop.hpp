@@ -40,6 +40,10 @@ struct LabecopOptions {
   // Keep the episodes of the executed action across a real step (docs/solvers.md §LABECOP.8).
   bool reuse_episodes = false;
   double min_reuse_ess = 10.0;  // below this effective sample size nothing is kept
+  // At most this many kept episodes, thinned by systematic resampling (docs/solvers.md
+  // §LABECOP.8); kCapFreshEpisodes: the fresh episodes of the step just planned; 0: no cap.
+  static constexpr std::int64_t kCapFreshEpisodes = -1;
+  std::int64_t max_reused_episodes = kCapFreshEpisodes;
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -114,6 +118,8 @@ class LabecopPlanner final : public Planner {
   // What the last update() kept: episodes, and their effective sample size before the cut.
   std::size_t reused_episodes() const { return reuse_ready_ ? root_entries_ : 0; }
   double reuse_ess() const { return reuse_ess_; }
+  // The episodes the last update() would have kept without max_reused_episodes.
+  std::size_t reused_before_cap() const { return reuse_ready_ ? reuse_before_cap_ : 0; }
 
  private:
   // A trie node (docs/labecop.md §Classes). Its entries are grouped into classes:
@@ -202,7 +208,12 @@ class LabecopPlanner final : public Planner {
   bool take_reused(const ParticleBelief& belief, int steps_left);
   void append_reused_roots();
   double reuse_log_weights(const Node& v, int action, std::span<const double> o);
-  void rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale);
+  void rebuild_from(std::int32_t v, const ParticleBelief& updated, double log_scale, bool thin);
+  // Over the cap: which of v's children's classes (units) stay, with which w0 (unit_log_w0_).
+  double sum_kept(const Node& v) const;
+  void thin_units(std::int32_t v, double log_scale, double log_total, std::int64_t cap);
+  void keep_classes(std::int32_t v, bool thin);  // class_new_ for every node below v
+  void compact_classes(Node& n, std::span<const std::uint32_t> remap);
   void rehash(Node& node);
   std::span<const double> stored_state(std::uint32_t id) const {
     return {arena_.data() + static_cast<std::size_t>(id) * dim_, dim_};
@@ -261,6 +272,12 @@ class LabecopPlanner final : public Planner {
   std::vector<double> spare_arena_, spare_log_w0_;
   std::vector<double> reused_root_log_w0_, reused_root_states_;  // the kept root classes
   std::vector<EpisodeEnd> spare_end_;
+  std::size_t reuse_before_cap_ = 0;
+  // Thinning scratch: per action a, v.child[a]'s classes are units [unit_base_[a],
+  // unit_base_[a+1]); per old node u, its classes' new indices from class_new_[class_base_[u]].
+  std::vector<std::size_t> unit_base_, class_base_;
+  std::vector<double> unit_mass_, unit_log_w0_;
+  std::vector<std::uint32_t> class_new_, kept_classes_;
 };
 
 SolverInfo labecop_solver_info();
