@@ -113,11 +113,11 @@ double LabecopPlanner::sum_kept(const Node& v) const {
 
 void LabecopPlanner::thin_units(std::int32_t v, double log_scale, double log_total,
                                 std::int64_t cap) {
-  // The units are the classes of v's children: one episode each without merging, else the
-  // episodes with identical histories down to them, which the store cannot tell apart (their
-  // values are summed), so a unit is kept or dropped whole. A unit of count n and per-episode
-  // weight w gets m of the cap's equally spaced points over the units' mass; kept (m > 0), its
-  // episodes get w' = m · W / (cap · n), so E[n w'] = n w and Σ n w' = W, the kept mass.
+  // The units are the classes of v's children (the new depth-2 classes), a unit of count n
+  // standing for n episodes of weight w. The cap's points (u + t) · W / cap fall on the units'
+  // masses n w laid end to end; a unit with m points keeps p = min(m, n) of its episodes
+  // (pick_classes), each with w' = m · W / (cap · p): E[m] W / cap = n w, and Σ m = cap keeps
+  // the mass W exactly (docs/solvers.md §LABECOP.8 step 8).
   const Node& vn = nodes_[static_cast<std::size_t>(v)];
   unit_base_.assign(static_cast<std::size_t>(num_actions_) + 1, 0);
   unit_mass_.clear();
@@ -131,9 +131,10 @@ void LabecopPlanner::thin_units(std::int32_t v, double log_scale, double log_tot
     unit_base_[a + 1] = unit_mass_.size();
   }
   unit_log_w0_.assign(unit_mass_.size(), kNegInf);
+  unit_points_.assign(unit_mass_.size(), 0.0);
   double total = 0.0;
   for (double x : unit_mass_) total += x;
-  const double points = static_cast<double>(cap), step = total / points, u = rng_.uniform();
+  const double points = static_cast<double>(cap), u = rng_.uniform();
   const double log_point = log_total - std::log(points);  // W / cap
   double cum = 0.0, taken = 0.0;
   for (std::size_t a = 0; a < vn.child.size(); ++a) {
@@ -142,22 +143,37 @@ void LabecopPlanner::thin_units(std::int32_t v, double log_scale, double log_tot
     for (std::size_t j = 0; j < c.parent.size(); ++j) {
       const std::size_t i = unit_base_[a] + j;
       cum += unit_mass_[i];
-      // Points (u + t) · step below cum; the last unit takes what rounding left over.
-      double m = i + 1 == unit_mass_.size() ? points - taken
-                                            : std::min(points, std::ceil(cum / step - u)) - taken;
-      m = std::max(0.0, m);
+      // Points below cum; the last unit takes what rounding left over.
+      const double below = i + 1 == unit_mass_.size()
+                               ? points
+                               : std::min(points, std::ceil(cum * points / total - u));
+      const double m = std::max(0.0, below - taken);
       taken += m;
-      if (m > 0.0) unit_log_w0_[i] = std::log(m / c.count[j]) + log_point;
+      unit_points_[i] = m;
+      if (m > 0.0) unit_log_w0_[i] = std::log(m / std::min(m, c.count[j])) + log_point;
     }
   }
 }
 
-void LabecopPlanner::keep_classes(std::int32_t v, bool thin) {
-  // Per old node of v's subtree, the new index of each class, or kDroppedClass. Without
-  // thinning every class is kept; with it, the units without a point and all below them go.
+void LabecopPlanner::pick_classes(std::int32_t v, bool thin) {
+  // Per old node of v's subtree, per class: the episodes kept through it (pick_), of them
+  // those that end there (pick_ended_), and its new index or kDroppedClass. Without thinning
+  // everything is kept. With it a unit keeps p = min(m, n) episodes, and a class keeping p of
+  // its c episodes hands them down by systematic sampling with its own offset over its ended
+  // episodes, then its child classes in order: each episode is kept with probability p / c,
+  // so the deeper beliefs stay unbiased too. The store sums episodes' values per class, so a
+  // kept class keeps the share p / c of its value sum (its mean value, an unbiased estimate).
   class_base_.assign(num_nodes_ + 1, 0);
   class_new_.clear();
+  pick_.clear();
+  pick_ended_.clear();
+  pick_cursor_.clear();
+  pick_offset_.clear();
   kept_classes_.assign(num_nodes_, 0);
+  // Kept among the first x of a class's c episodes, p kept, offset u: ceil(x p / c - u).
+  const auto kept_below = [](double x, double p, double c, double u) {
+    return p == c ? x : std::clamp(std::ceil(x * p / c - u), 0.0, p);
+  };
   for (const std::int32_t u : node_order_) {
     const Node& n = nodes_[static_cast<std::size_t>(u)];
     class_base_[static_cast<std::size_t>(u)] = class_new_.size();
@@ -165,33 +181,48 @@ void LabecopPlanner::keep_classes(std::int32_t v, bool thin) {
     const std::size_t pb = class_base_[static_cast<std::size_t>(n.parent_node)];
     std::uint32_t kept = 0;
     for (std::size_t k = 0; k < n.parent.size(); ++k) {
-      bool keep = true;
-      if (thin)
-        keep = unit
-                   ? unit_log_w0_[unit_base_[static_cast<std::size_t>(n.via_action)] + k] != kNegInf
-                   : class_new_[pb + n.parent[k]] != kDroppedClass;
-      class_new_.push_back(keep ? kept++ : kDroppedClass);
+      double p = n.count[k];
+      if (thin && unit) {
+        p = std::min(unit_points_[unit_base_[static_cast<std::size_t>(n.via_action)] + k], p);
+      } else if (thin) {
+        const std::size_t q = pb + n.parent[k];
+        const double c = nodes_[static_cast<std::size_t>(n.parent_node)].count[n.parent[k]];
+        const double from = pick_cursor_[q];
+        pick_cursor_[q] += n.count[k];
+        p = pick_[q] == 0.0 ? 0.0
+                            : kept_below(pick_cursor_[q], pick_[q], c, pick_offset_[q]) -
+                                  kept_below(from, pick_[q], c, pick_offset_[q]);
+      }
+      // This class's own offset, drawn only when it hands down part of its episodes.
+      const double offset = p > 0.0 && p < n.count[k] ? rng_.uniform() : 0.0;
+      pick_.push_back(p);
+      pick_ended_.push_back(p == 0.0 ? 0.0 : kept_below(n.ended[k], p, n.count[k], offset));
+      pick_cursor_.push_back(n.ended[k]);
+      pick_offset_.push_back(offset);
+      class_new_.push_back(p > 0.0 ? kept++ : kDroppedClass);
     }
     kept_classes_[static_cast<std::size_t>(u)] = kept;
   }
 }
 
-void LabecopPlanner::compact_classes(Node& n, std::span<const std::uint32_t> remap) {
-  // Moves the kept classes to their new indices, in order (so remap is increasing).
+void LabecopPlanner::compact_classes(Node& n, std::size_t base) {
+  // Moves the kept classes to their new indices, in order, with their kept episodes.
   constexpr std::size_t lanes = kernels::kPredLanes;
   const std::size_t block = kernels::pred_block(obs_dim_);
   std::size_t kept = 0;
   n.all_pred_ok = true;
   n.unit_count = true;
   n.ended_classes.clear();
-  for (std::size_t k = 0; k < remap.size(); ++k) {
-    if (remap[k] == kDroppedClass) continue;
+  const std::size_t classes = n.parent.size();
+  for (std::size_t k = 0; k < classes; ++k) {
+    if (class_new_[base + k] == kDroppedClass) continue;
     const std::size_t to = kept++;
+    const double p = pick_[base + k];
     n.parent[to] = n.parent[k];
     n.state[to] = n.state[k];
-    n.count[to] = n.count[k];
-    n.ended[to] = n.ended[k];
-    n.parent_value[to] = n.parent_value[k];
+    n.parent_value[to] = p == n.count[k] ? n.parent_value[k] : n.parent_value[k] * p / n.count[k];
+    n.count[to] = p;
+    n.ended[to] = pick_ended_[base + k];
     n.pred_ok[to] = n.pred_ok[k];
     for (std::size_t row = 0; row < 2 * obs_dim_ + 1; ++row)
       n.pred[(to / lanes) * block + row * lanes + to % lanes] =
@@ -200,7 +231,7 @@ void LabecopPlanner::compact_classes(Node& n, std::span<const std::uint32_t> rem
     if (n.count[to] > 1.0) n.unit_count = false;
     if (n.ended[to] > 0.0) n.ended_classes.push_back(static_cast<std::uint32_t>(to));
   }
-  for (auto* v : {&n.count, &n.ended, &n.parent_value}) v->resize(kept);
+  for (auto* x : {&n.count, &n.ended, &n.parent_value}) x->resize(kept);
   n.parent.resize(kept);
   n.state.resize(kept);
   n.pred_ok.resize(kept);
@@ -263,7 +294,7 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
   for (std::size_t i = 0; i < node_order_.size(); ++i)
     for (const std::int32_t c : nodes_[static_cast<std::size_t>(node_order_[i])].child)
       if (c >= 0) node_order_.push_back(c);
-  keep_classes(v, thin);
+  pick_classes(v, thin);
   std::erase_if(node_order_,
                 [&](std::int32_t u) { return kept_classes_[static_cast<std::size_t>(u)] == 0; });
   for (std::size_t i = 0; i < node_order_.size(); ++i)
@@ -280,8 +311,6 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
     const bool below_v = nodes_[old].parent_node == v;
     Node& n = spare_nodes_[i + 1];
     std::swap(n, nodes_[old]);  // keeps both buffers' capacity for later steps
-    const std::span<const std::uint32_t> remap(class_new_.data() + class_base_[old],
-                                               n.parent.size());
     if (thin) {
       // Parent classes first, while the parent node still has its old numbering in class_new_.
       if (below_v) {
@@ -291,7 +320,7 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
         for (std::uint32_t& p : n.parent)
           if (class_new_[pb + p] != kDroppedClass) p = class_new_[pb + p];
       }
-      compact_classes(n, remap);
+      compact_classes(n, class_base_[old]);
     }
     n.depth -= 1;  // never past the new depth limit: see docs/solvers.md §LABECOP.8
     n.parent_node = below_v ? 0 : node_map_[static_cast<std::size_t>(n.parent_node)];
@@ -332,7 +361,13 @@ void LabecopPlanner::rebuild_from(std::int32_t v, const ParticleBelief& updated,
     if (e.node >= node_map_.size() || node_map_[e.node] < 0) continue;
     std::size_t u = static_cast<std::size_t>(node_map_[e.node]);
     std::uint32_t k = e.cls;
-    if (thin && (k = class_new_[class_base_[e.node] + e.cls]) == kDroppedClass) continue;
+    if (thin) {
+      // The first pick_ended_ of the episodes that end in the class stay (they are alike).
+      const std::size_t q = class_base_[e.node] + e.cls;
+      if (class_new_[q] == kDroppedClass || !(pick_ended_[q] > 0.0)) continue;
+      pick_ended_[q] -= 1.0;
+      k = class_new_[q];
+    }
     spare_end_.push_back({static_cast<std::uint32_t>(u), k});
     for (; nodes_[u].parent_node != 0; u = static_cast<std::size_t>(nodes_[u].parent_node))
       k = nodes_[u].parent[k];

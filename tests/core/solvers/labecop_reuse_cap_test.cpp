@@ -90,7 +90,8 @@ double total_w0(const std::vector<Episode>& eps) {
 }  // namespace
 
 // Without merging every unit is one episode: at most `cap` are kept, the kept mass is the
-// uncapped one, and each episode keeps floor or ceil of cap · its share (systematic resampling).
+// uncapped one, and each episode keeps floor or ceil of cap · its share (systematic resampling):
+// the exact outcome for any offset u.
 TEST(LabecopReuseCap, SystematicResamplingToTheCapKeepsTheMass) {
   for (const std::int64_t cap : {7, 40, 150}) {
     Pair p(cap, false, 5, 600);
@@ -122,15 +123,17 @@ TEST(LabecopReuseCap, SystematicResamplingToTheCapKeepsTheMass) {
   }
 }
 
-// With merging a unit is a class of the new depth 2 (episodes with one history down to it):
-// at most `cap` units, kept whole, the mass exact; the next plan builds on it.
-TEST(LabecopReuseCap, MergedClassesAreKeptOrDroppedWhole) {
+// With merging a unit is a class of the new depth 2, n episodes with one history down to it;
+// given m points it keeps min(m, n) of them, so the cap holds in episodes too; the mass is
+// exact and the next plan builds on the thinned store.
+TEST(LabecopReuseCap, MergedClassesAreThinnedToTheCap) {
   Pair p(30, true, 9, 800);
   ASSERT_TRUE(p.capped.check_invariants().empty()) << p.capped.check_invariants();
   const std::vector<Episode> all = kept_episodes(p.uncapped);
   const std::vector<Episode> kept = kept_episodes(p.capped);
   ASSERT_GT(all.size(), 100u);
-  EXPECT_LT(kept.size(), all.size() / 2);
+  EXPECT_LE(kept.size(), 30u);
+  EXPECT_EQ(p.capped.reused_before_cap(), all.size());
   EXPECT_NEAR(total_w0(kept), total_w0(all), 1e-11 * total_w0(all));
   // Every kept episode is one of the uncapped store's, with its history.
   std::size_t j = 0;
@@ -155,28 +158,31 @@ TEST(LabecopReuseCap, MergedClassesAreKeptOrDroppedWhole) {
 // W(b', a) is unbiased: over 120 seeds the mean capped-minus-uncapped difference (as a share
 // of W(b')) is within 4 standard errors of 0; Q̂(b', a) of the most weighted action stays close.
 TEST(LabecopReuseCap, RootStatisticsStayCloseToTheUncappedOnes) {
-  double sum = 0.0, sum2 = 0.0, worst_q = 0.0;
-  const int seeds = 120;
-  for (int seed = 1; seed <= seeds; ++seed) {
-    Pair p(60, false, static_cast<std::uint64_t>(seed), 400);
-    ASSERT_GT(p.capped.reused_before_cap(), 60u);
-    double total = 0.0;
-    for (int a = 0; a < p.m.num_actions(); ++a) total += p.uncapped.root_weight(a);
-    int heaviest = 0;
-    for (int a = 0; a < p.m.num_actions(); ++a) {
-      const double d = (p.capped.root_weight(a) - p.uncapped.root_weight(a)) / total;
-      sum += d;
-      sum2 += d * d;
-      if (p.uncapped.root_weight(a) > p.uncapped.root_weight(heaviest)) heaviest = a;
+  for (const bool merge : {false, true}) {
+    double sum = 0.0, sum2 = 0.0, worst_q = 0.0;
+    const int seeds = 120;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      Pair p(60, merge, static_cast<std::uint64_t>(seed), 400);
+      ASSERT_GT(p.capped.reused_before_cap(), 60u);
+      double total = 0.0;
+      for (int a = 0; a < p.m.num_actions(); ++a) total += p.uncapped.root_weight(a);
+      int heaviest = 0;
+      for (int a = 0; a < p.m.num_actions(); ++a) {
+        const double d = (p.capped.root_weight(a) - p.uncapped.root_weight(a)) / total;
+        sum += d;
+        sum2 += d * d;
+        if (p.uncapped.root_weight(a) > p.uncapped.root_weight(heaviest)) heaviest = a;
+      }
+      worst_q =
+          std::max(worst_q, std::abs(p.capped.root_q(heaviest) - p.uncapped.root_q(heaviest)));
     }
-    worst_q = std::max(worst_q, std::abs(p.capped.root_q(heaviest) - p.uncapped.root_q(heaviest)));
+    const double n = seeds * 5.0, mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+    EXPECT_GT(se, 0.0);
+    EXPECT_LT(std::abs(mean), 4.0 * se) << merge << ": " << mean << " ± " << se;
+    EXPECT_LT(std::sqrt(sum2 / n), 0.1) << merge;  // each W(b', a) within a few % of W(b')
+    // LightDark1D's returns span about -40..100: the heaviest action's Q̂ moves by far less.
+    EXPECT_LT(worst_q, 10.0) << merge;
   }
-  const double n = seeds * 5.0, mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
-  EXPECT_GT(se, 0.0);
-  EXPECT_LT(std::abs(mean), 4.0 * se) << mean << " ± " << se;
-  EXPECT_LT(std::sqrt(sum2 / n), 0.1);  // each seed's W(b', a) within a few % of W(b')
-  // LightDark1D's returns span about -40..100: the heaviest action's Q̂ moves by far less.
-  EXPECT_LT(worst_q, 10.0);
 }
 
 // Off (0) or above the kept count, the store is the uncapped one bit for bit, over whole runs;
@@ -233,10 +239,7 @@ TEST(LabecopReuseCap, DefaultCapHoldsStepAfterStep) {
     }
     EXPECT_GT(most[0], 1500) << merge;  // uncapped
     EXPECT_LT(most[1], most[0]) << merge;
-    // Without merging a unit is an episode; with it a unit may hold several (1775 here).
-    if (!merge) {
-      EXPECT_LE(most[1], 1000);
-    }
+    EXPECT_LE(most[1], 1000) << merge;
   }
 }
 
@@ -250,6 +253,15 @@ scenario = "light_dark_1d"
 
 [[solver]]
 name = "labecop"
+label = "merged"
+c = 20
+reuse_episodes = true
+min_reuse_ess = 2
+max_reused_episodes = 25
+
+[[solver]]
+name = "labecop"
+label = "unmerged"
 c = 20
 reuse_episodes = true
 min_reuse_ess = 2
@@ -275,9 +287,9 @@ max_steps = 8
     r[threads - 1] =
         run_experiment(registry, load_experiment(registry, {path, std::nullopt, sets}), {});
   }
-  ASSERT_EQ(r[0].runs.size(), 3u);
-  ASSERT_EQ(r[1].runs.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(r[0].runs.size(), 6u);
+  ASSERT_EQ(r[1].runs.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_FALSE(r[0].runs[i].failed()) << r[0].first_error;
     EXPECT_EQ(r[0].runs[i].result.discounted_return, r[1].runs[i].result.discounted_return) << i;
     EXPECT_EQ(r[0].runs[i].result.mean_episodes, r[1].runs[i].result.mean_episodes) << i;

@@ -212,8 +212,8 @@ class LabecopPlanner final : public Planner {
   // Over the cap: which of v's children's classes (units) stay, with which w0 (unit_log_w0_).
   double sum_kept(const Node& v) const;
   void thin_units(std::int32_t v, double log_scale, double log_total, std::int64_t cap);
-  void keep_classes(std::int32_t v, bool thin);  // class_new_ for every node below v
-  void compact_classes(Node& n, std::span<const std::uint32_t> remap);
+  void pick_classes(std::int32_t v, bool thin);  // pick_ and class_new_ below v
+  void compact_classes(Node& n, std::size_t base);
   void rehash(Node& node);
   std::span<const double> stored_state(std::uint32_t id) const {
     return {arena_.data() + static_cast<std::size_t>(id) * dim_, dim_};
@@ -276,7 +276,8 @@ class LabecopPlanner final : public Planner {
   // Thinning scratch: per action a, v.child[a]'s classes are units [unit_base_[a],
   // unit_base_[a+1]); per old node u, its classes' new indices from class_new_[class_base_[u]].
   std::vector<std::size_t> unit_base_, class_base_;
-  std::vector<double> unit_mass_, unit_log_w0_;
+  std::vector<double> unit_mass_, unit_log_w0_, unit_points_;
+  std::vector<double> pick_, pick_ended_, pick_cursor_, pick_offset_;  // per class_new_ entry
   std::vector<std::uint32_t> class_new_, kept_classes_;
 };
 
