@@ -170,9 +170,9 @@ void LabecopPlanner::pick_classes(std::int32_t v, bool thin) {
   pick_cursor_.clear();
   pick_offset_.clear();
   kept_classes_.assign(num_nodes_, 0);
-  // Kept among the first x of a class's c episodes, p kept, offset u: ceil(x p / c - u).
-  const auto kept_below = [](double x, double p, double c, double u) {
-    return p == c ? x : std::clamp(std::ceil(x * p / c - u), 0.0, p);
+  // Kept among the first x of a class's c episodes, p kept, offset off: ceil(x p / c - off).
+  const auto kept_below = [](double x, double p, double c, double off) {
+    return p == c ? x : std::clamp(std::ceil(x * p / c - off), 0.0, p);
   };
   for (const std::int32_t u : node_order_) {
     const Node& n = nodes_[static_cast<std::size_t>(u)];
