@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -66,21 +67,27 @@ int main(int argc, char** argv) {
     o.reuse_episodes = true;
     o.max_reused_episodes = std::atoll(argv[i]);
     o.merge_histories = std::getenv("NOMERGE") == nullptr;
-    double ret = 0.0, ep = 0.0, cl = 0.0, top_ep = 0.0, top_cl = 0.0;
+    double ret = 0.0, ep = 0.0, cl = 0.0, top_ep = 0.0, top_cl = 0.0, fresh = 0.0;
+    const std::clock_t start = std::clock();
     for (int r = 0; r < runs; ++r) {
       LabecopPlanner p(*model, o, derive_seed(1, static_cast<std::uint64_t>(r)));
       Recorder rec(p);
-      ret += simulate_run(*model, rec, sim, derive_seed(2, static_cast<std::uint64_t>(r)))
-                 .discounted_return;
+      const RunResult run =
+          simulate_run(*model, rec, sim, derive_seed(2, static_cast<std::uint64_t>(r)));
+      ret += run.discounted_return;
+      fresh += static_cast<double>(run.steps) * static_cast<double>(episodes);
       ep += static_cast<double>(rec.peak_episodes);
       cl += static_cast<double>(rec.peak_classes);
       top_ep = std::max(top_ep, static_cast<double>(rec.peak_episodes));
       top_cl = std::max(top_cl, static_cast<double>(rec.peak_classes));
     }
+    // CPU time of the whole runs (filter and model included): give the caps interleaved,
+    // e.g. "0 -1 0 -1", to see what the load does.
+    const double cpu = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
     std::printf(
         "cap %5s: mean return %.2f; per-run peak store: episodes %.0f (max %.0f), classes %.0f "
-        "(max %.0f)\n",
-        argv[i], ret / runs, ep / runs, top_ep, cl / runs, top_cl);
+        "(max %.0f); %.0f fresh episodes per CPU second\n",
+        argv[i], ret / runs, ep / runs, top_ep, cl / runs, top_cl, fresh / cpu);
   }
   return 0;
 }
