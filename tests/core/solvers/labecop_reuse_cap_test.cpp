@@ -155,33 +155,49 @@ TEST(LabecopReuseCap, MergedClassesAreThinnedToTheCap) {
   EXPECT_EQ(p.capped.num_episodes(), kept.size() + 200);
 }
 
-// W(b', a) is unbiased: over 120 seeds the mean capped-minus-uncapped difference (as a share
-// of W(b')) is within 4 standard errors of 0; Q̂(b', a) of the most weighted action stays close.
+// W(b', a) and Σ w·V at the root are unbiased: per action, over 120 seeds, the mean
+// capped-minus-uncapped difference (a share of W(b'), and of W(b') times the value range) is
+// within 4 standard errors of 0, and each seed's is within a few %; Q̂(b', a) of the most
+// weighted action stays close.
 TEST(LabecopReuseCap, RootStatisticsStayCloseToTheUncappedOnes) {
+  constexpr int kActions = 5, kSeeds = 120;
+  constexpr double kRange = 140.0;  // LightDark1D's returns span about -40..100
   for (const bool merge : {false, true}) {
-    double sum = 0.0, sum2 = 0.0, worst_q = 0.0;
-    const int seeds = 120;
-    for (int seed = 1; seed <= seeds; ++seed) {
+    double sum[2][kActions] = {}, sum2[2][kActions] = {}, worst_q = 0.0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
       Pair p(60, merge, static_cast<std::uint64_t>(seed), 400);
       ASSERT_GT(p.capped.reused_before_cap(), 60u);
       double total = 0.0;
-      for (int a = 0; a < p.m.num_actions(); ++a) total += p.uncapped.root_weight(a);
+      for (int a = 0; a < kActions; ++a) total += p.uncapped.root_weight(a);
       int heaviest = 0;
-      for (int a = 0; a < p.m.num_actions(); ++a) {
-        const double d = (p.capped.root_weight(a) - p.uncapped.root_weight(a)) / total;
-        sum += d;
-        sum2 += d * d;
+      for (int a = 0; a < kActions; ++a) {
+        const auto ssum = [a](const LabecopPlanner& x) {
+          return x.root_weight(a) > 0.0 ? x.root_q(a) * x.root_weight(a) : 0.0;
+        };
+        const double d[2] = {(p.capped.root_weight(a) - p.uncapped.root_weight(a)) / total,
+                             (ssum(p.capped) - ssum(p.uncapped)) / (total * kRange)};
+        for (int k = 0; k < 2; ++k) {
+          sum[k][a] += d[k];
+          sum2[k][a] += d[k] * d[k];
+        }
         if (p.uncapped.root_weight(a) > p.uncapped.root_weight(heaviest)) heaviest = a;
       }
       worst_q =
           std::max(worst_q, std::abs(p.capped.root_q(heaviest) - p.uncapped.root_q(heaviest)));
     }
-    const double n = seeds * 5.0, mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
-    EXPECT_GT(se, 0.0);
-    EXPECT_LT(std::abs(mean), 4.0 * se) << merge << ": " << mean << " ± " << se;
-    EXPECT_LT(std::sqrt(sum2 / n), 0.1) << merge;  // each W(b', a) within a few % of W(b')
-    // LightDark1D's returns span about -40..100: the heaviest action's Q̂ moves by far less.
-    EXPECT_LT(worst_q, 10.0) << merge;
+    int tested = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int a = 0; a < kActions; ++a) {
+        const double mean = sum[k][a] / kSeeds, rms = std::sqrt(sum2[k][a] / kSeeds);
+        const double se = std::sqrt((sum2[k][a] / kSeeds - mean * mean) / kSeeds);
+        const std::string what = (k == 0 ? "W(b', " : "Σ w·V(b', ") + std::to_string(a) + ")";
+        EXPECT_LT(rms, 0.03) << merge << " " << what;  // 0.004-0.008 at this commit
+        if (se == 0.0) continue;                       // an action the kept episodes never took
+        ++tested;
+        EXPECT_LT(std::abs(mean), 4.0 * se) << merge << " " << what << ": " << mean << " ± " << se;
+      }
+    EXPECT_GE(tested, 6) << merge;
+    EXPECT_LT(worst_q, 5.0) << merge;
   }
 }
 
