@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
   const int readings = argc > 6 ? std::atoi(argv[6]) : 0;
   const int rejuvenation = argc > 7 ? std::atoi(argv[7]) : 10;
   const std::uint64_t seed = argc > 8 ? std::strtoull(argv[8], nullptr, 10) : 2;
+  const bool monte_carlo = argc > 9 && std::string(argv[9]) == "mc";
   PassageConfig config;
   if (leaf == "lane")
     config.leaf = PassageLeaf::lane;
@@ -90,12 +91,21 @@ int main(int argc, char** argv) {
   LabecopOptions options;
   options.c = 1000.0;
   options.hold_out_own = hold_out;
+  options.bellman_max = !monte_carlo;
   const int num_actions = model.num_actions();
   const int scan = Passage::kScan;
   const double gamma = model.discount();
 
   Mean after_scan, after_move, returns, scans;
   Mean in_ess, out_ess, in_top, out_top, in_tree, out_tree, in_fresh, out_fresh;
+  // At the real readings: promise − in-tree, in-tree − fresh, fresh − found (next root max).
+  Mean real_tree_gap, real_fresh_gap, real_found_gap, world_tree, world_fresh;
+  // The same posterior resampled (systematic, equal weights): weighted − resampled, and
+  // resampled − next root max.
+  Mean resampled_gap, resampled_found_gap;
+  // A fresh search of the resampled posterior with E · ESS / N episodes (the weighted search's
+  // effective budget): weighted − that.
+  Mean small_gap, real_ess;
   int collisions = 0;
   std::vector<double> next(static_cast<std::size_t>(model.state_dim()));
   std::vector<double> obs(static_cast<std::size_t>(model.obs_dim()));
@@ -113,23 +123,33 @@ int main(int argc, char** argv) {
     model.sample_initial_state(world_rng, world);
     std::vector<int> history_actions;
     std::vector<double> history_obs;
-    double ret = 0.0, discount = 1.0, promise = kNegInf;
+    double ret = 0.0, discount = 1.0, promise = kNegInf, real_fresh = kNegInf;
+    double real_resampled = kNegInf;
     int last_action = -1, run_scans = 0;
     for (int t = 0; t < model.max_steps() && !model.is_terminal(world); ++t) {
       const int action = agent.plan({0.0, budget}, model.max_steps() - t);
       const double now_max = root_max(actor, num_actions);
       if (std::isfinite(promise)) (last_action == scan ? after_scan : after_move).add(promise - now_max);
+      if (std::isfinite(real_fresh) && last_action == scan) {
+        real_found_gap.add(real_fresh - now_max);
+        resampled_found_gap.add(real_resampled - now_max);
+      }
+      real_fresh = real_resampled = kNegInf;
       if (readings > 0 && action == scan) {
         const ParticleBelief& belief = agent.belief();
         ParticleBelief held = belief;
         Rng probe_rng(derive_seed(run_seed, 77 + static_cast<std::uint64_t>(t)));
         model.rejuvenate(held, history_actions, history_obs, 30, probe_rng);
         const int act[1] = {scan};
-        for (int k = 0; k < 2 * readings; ++k) {
+        for (int k = 0; k < 3 * readings; ++k) {
           const bool in = k < readings;
+          const bool from_world = k >= 2 * readings;
           const ParticleBelief& source = in ? belief : held;
           const auto i = static_cast<std::size_t>(probe_rng.below(source.size()));
-          model.step(source.state(i), scan, probe_rng, next, obs);
+          if (from_world)
+            model.step(world, scan, probe_rng, next, obs);
+          else
+            model.step(source.state(i), scan, probe_rng, next, obs);
           // The posterior: the particles re-weighted by the reading (SIR before resampling).
           ParticleBelief posterior(model.state_dim());
           logw.clear();
@@ -147,24 +167,75 @@ int main(int argc, char** argv) {
             w2 += x * x;
             top = std::max(top, x);
           }
-          (in ? in_ess : out_ess).add(w * w / w2);
-          (in ? in_top : out_top).add(top / w);
+          if (!from_world) {
+            (in ? in_ess : out_ess).add(w * w / w2);
+            (in ? in_top : out_top).add(top / w);
+          }
           const BeliefStats st = actor.belief_stats(act, obs);
           double best = kNegInf;
           for (int a = 0; a < num_actions; ++a) {
             const auto ia = static_cast<std::size_t>(a);
             if (st.wsum[ia] > 0.0) best = std::max(best, st.ssum[ia] / st.wsum[ia]);
           }
-          if (std::isfinite(best)) (in ? in_tree : out_tree).add(best);
+          if (std::isfinite(best)) (from_world ? world_tree : in ? in_tree : out_tree).add(best);
           LabecopPlanner fresh(model, options, derive_seed(seeds.planner, 9000 + t * 64 + k));
           fresh.begin(posterior, model.max_steps() - t - 1);
           for (long long e = 0; e < budget; ++e) fresh.sample_episode();
-          (in ? in_fresh : out_fresh).add(root_max(fresh, num_actions));
+          (from_world ? world_fresh : in ? in_fresh : out_fresh).add(root_max(fresh, num_actions));
         }
       }
       const StepResult r = model.step(world, action, world_rng, next, obs);
       const auto& q = agent.last_stats().root_q;
       promise = r.terminal ? kNegInf : (q[static_cast<std::size_t>(action)] - r.reward) / gamma;
+      if (readings > 0 && action == scan && !r.terminal) {
+        // The real reading: the search's own value for it, and a fresh search of the
+        // posterior before the filter resamples; the next step's root max is what is found.
+        const ParticleBelief& belief = agent.belief();
+        const int act[1] = {scan};
+        const BeliefStats st = actor.belief_stats(act, obs);
+        double best = kNegInf;
+        for (int a = 0; a < num_actions; ++a) {
+          const auto ia = static_cast<std::size_t>(a);
+          if (st.wsum[ia] > 0.0) best = std::max(best, st.ssum[ia] / st.wsum[ia]);
+        }
+        ParticleBelief posterior(model.state_dim());
+        std::vector<double> s_next(next.size());
+        Rng probe_rng(derive_seed(run_seed, 555 + static_cast<std::uint64_t>(t)));
+        for (std::size_t j = 0; j < belief.size(); ++j) {
+          model.step(belief.state(j), scan, probe_rng, s_next, scratch_obs);
+          posterior.push_back(s_next,
+                              belief.log_weight(j) + model.obs_log_density(s_next, scan, obs));
+        }
+        LabecopPlanner fresh(model, options, derive_seed(seeds.planner, 7000 + t));
+        fresh.begin(posterior, model.max_steps() - t - 1);
+        for (long long e = 0; e < budget; ++e) fresh.sample_episode();
+        real_fresh = root_max(fresh, num_actions);
+        const std::vector<double> wn = posterior.normalised_weights();
+        ParticleBelief resampled(model.state_dim());
+        const double u0 = probe_rng.uniform() / static_cast<double>(wn.size());
+        double cum = 0.0;
+        std::size_t j = 0;
+        for (std::size_t m = 0; m < wn.size(); ++m) {
+          const double u = u0 + static_cast<double>(m) / static_cast<double>(wn.size());
+          while (j + 1 < wn.size() && cum + wn[j] < u) cum += wn[j++];
+          resampled.push_back(posterior.state(j));
+        }
+        LabecopPlanner fresh_r(model, options, derive_seed(seeds.planner, 7500 + t));
+        fresh_r.begin(resampled, model.max_steps() - t - 1);
+        for (long long e = 0; e < budget; ++e) fresh_r.sample_episode();
+        real_resampled = root_max(fresh_r, num_actions);
+        resampled_gap.add(real_fresh - real_resampled);
+        const double ess = posterior.effective_sample_size();
+        real_ess.add(ess);
+        const auto small = static_cast<long long>(
+            std::ceil(static_cast<double>(budget) * ess / static_cast<double>(belief.size())));
+        LabecopPlanner fresh_s(model, options, derive_seed(seeds.planner, 7700 + t));
+        fresh_s.begin(resampled, model.max_steps() - t - 1);
+        for (long long e = 0; e < small; ++e) fresh_s.sample_episode();
+        small_gap.add(real_fresh - root_max(fresh_s, num_actions));
+        real_tree_gap.add(promise - best);
+        real_fresh_gap.add(best - real_fresh);
+      }
       last_action = action;
       ret += discount * r.reward;
       discount *= gamma;
@@ -199,6 +270,15 @@ int main(int argc, char** argv) {
     out_tree.print("in-tree max below SCAN, held-out");
     in_fresh.print("fresh search of the posterior, in-sample");
     out_fresh.print("fresh search of the posterior, held-out");
+    world_tree.print("in-tree max, readings from the world's state");
+    world_fresh.print("fresh search, readings from the world's state");
+    real_tree_gap.print("real reading: promise - in-tree max");
+    real_fresh_gap.print("real reading: in-tree max - fresh search");
+    real_found_gap.print("real reading: fresh search - next root max");
+    resampled_gap.print("real reading: fresh weighted - fresh resampled");
+    resampled_found_gap.print("real reading: fresh resampled - next root max");
+    real_ess.print("real reading: posterior ESS");
+    small_gap.print("real reading: weighted - resampled at E*ESS/N");
   }
   return 0;
 }
