@@ -31,7 +31,6 @@ PassagePathBeliefLeaf::PassagePathBeliefLeaf(const Passage& model) : model_(mode
 }
 
 void PassagePathBeliefLeaf::prepare(const ParticleBelief& root) {
-  held_ = kNone;
   merge_root_particles(root);
   mark_collisions();
   const std::size_t particles = base_log_weight_.size();
@@ -127,37 +126,12 @@ double PassagePathBeliefLeaf::value(std::span<const double> s_last, std::span<co
   return best_lane_average(cell, m);
 }
 
-double PassagePathBeliefLeaf::value_held_out(std::span<const double> s_first,
-                                             std::span<const double> s_last,
-                                             std::span<const int> actions,
-                                             std::span<const double> observations, int depth) {
-  // The configurations are sorted (merge_root_particles), so the own one is found by bisection;
-  // a start state that is no root configuration (none is held out) cannot happen in LABECOP.
-  const auto span = static_cast<std::size_t>(2 * model_.num_obstacles());
-  const auto own = s_first.subspan(2, span);
-  const auto config = [&](std::size_t k) { return obstacles_.data() + k * span; };
-  std::size_t lo = 0, hi = base_log_weight_.size();
-  while (lo < hi) {
-    const std::size_t mid = (lo + hi) / 2;
-    if (std::lexicographical_compare(config(mid), config(mid) + span, own.begin(), own.end()))
-      lo = mid + 1;
-    else
-      hi = mid;
-  }
-  held_ = lo < base_log_weight_.size() && std::equal(own.begin(), own.end(), config(lo)) ? lo
-                                                                                        : kNone;
-  const double v = value(s_last, actions, observations, depth);
-  held_ = kNone;
-  return v;
-}
-
 int PassagePathBeliefLeaf::replay_history(std::span<const int> actions,
                                           std::span<const double> observations) {
   const std::size_t particles = base_log_weight_.size();
   const auto obs_dim = static_cast<std::size_t>(model_.obs_dim());
   const auto span = static_cast<std::size_t>(2 * model_.num_obstacles());
   std::copy(base_log_weight_.begin(), base_log_weight_.end(), log_weight_.begin());
-  if (held_ != kNone) log_weight_[held_] = kNegInf;
   int cell = root_cell_;
   for (std::size_t t = 0; t < actions.size(); ++t) {
     const int a = actions[t];

@@ -20,10 +20,6 @@ class PassagePathBeliefLeaf final : public BeliefLeaf {
   void prepare(const ParticleBelief& root) override;
   double value(std::span<const double> s_last, std::span<const int> actions,
                std::span<const double> observations, int depth) override;
-  // The root configuration equal to s_first's obstacles (the episode's own) left out.
-  double value_held_out(std::span<const double> s_first, std::span<const double> s_last,
-                        std::span<const int> actions, std::span<const double> observations,
-                        int depth) override;
 
   std::size_t distinct_particles() const { return base_log_weight_.size(); }
 
@@ -53,8 +49,6 @@ class PassagePathBeliefLeaf final : public BeliefLeaf {
   // Scratch.
   std::vector<double> log_weight_, lane_sum_;
   std::vector<std::size_t> order_;
-  std::size_t held_ = kNone;  // the configuration value_held_out leaves out
-  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 };
 
 }  // namespace labecop

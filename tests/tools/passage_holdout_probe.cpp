@@ -1,20 +1,27 @@
-// Is SCAN overvalued on Passage because the search's readings are in-sample?
-// A study tool for docs/results.md §"Does LABECOP get worse with more episodes?".
+// Why LABECOP overvalues SCAN on Passage: where the value a SCAN promised is
+// lost by the next real step. A study tool for docs/results.md §"Does LABECOP
+// get worse with more episodes?".
 //
-//   passage_holdout_probe RUNS E [particles=1000] [leaf=lane_path_belief] [hold_out=0]
-//                         [readings=0] [rejuvenation=10] [seed=2]
+//   passage_holdout_probe RUNS E [particles=1000] [leaf=lane_path_belief] [readings=0]
+//                         [rejuvenation=10] [seed=2] [max|mc|double]
 //
-// Plays runs 0..RUNS-1 of `seed` as the CLI does (LABECOP, c = 1000, E episodes per step,
-// `particles` root particles, `leaf`, hold_out_own on or off) and prints:
-//  * the promise of every step, (Q̂(a) − r)/γ, against the next step's root max, after a SCAN
-//    and after a move (mean ± 1.96 standard errors), with the runs' returns;
-//  * with readings = K > 0, at every step where the run scans: K readings from states drawn
-//    from the step's own particles (in-sample, as the search draws them) and K from
-//    held-out states, a copy of the belief moved 30 times by Passage's exact rejuvenation
-//    kernel (a sample of the same posterior that shares no state with the particles,
-//    like the real world's state). For each reading: the posterior's ESS, its largest weight
-//    share, the value the step's search holds below SCAN for it (in-tree max), and the root
-//    max of a fresh search of the posterior (the particles re-weighted by the reading).
+// Plays runs 0..RUNS-1 of `seed` as the CLI does (LABECOP, c = 1000, E episodes per
+// step, `particles` root particles, `leaf`, the real belief rejuvenated, the backup:
+// bellman_max, monte_carlo or bellman_max with double_max) and prints
+// the promise of every step, (Q̂(a) − r)/γ, against the next step's root max, after
+// a SCAN and after a move (mean ± 1.96 standard errors), with the runs' returns.
+// With readings = K > 0, at every step where the run scans:
+//  * K readings from states drawn from the step's particles (in-sample, as the search
+//    draws them), K from held-out states (a copy of the belief moved 30 times by
+//    Passage's exact rejuvenation kernel: a sample of the same posterior that shares
+//    no state with the particles, like the world's state) and K from the world's
+//    state; for each, the posterior's ESS, the value the step's search holds below
+//    SCAN (in-tree max) and the root max of a fresh search of the posterior (the
+//    particles re-weighted by the reading);
+//  * at the real reading, the chain from the promise to the next step's root max:
+//    the in-tree max, a fresh search of the weighted posterior, a fresh search of the
+//    same posterior resampled to equal weights (systematic), and one of the resampled
+//    posterior with only E · ESS / N episodes (the weighted search's effective budget).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -65,19 +72,22 @@ double root_max(const LabecopPlanner& p, int num_actions) {
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
-                 "usage: passage_holdout_probe RUNS E [particles] [leaf] [hold_out] [readings] "
-                 "[rejuvenation] [seed]\n");
+                 "usage: passage_holdout_probe RUNS E [particles] [leaf] [readings] "
+                 "[rejuvenation] [seed] [max|mc|double]\n");
     return 2;
   }
   const int runs = std::atoi(argv[1]);
   const long long budget = std::atoll(argv[2]);
   const auto particles = static_cast<std::size_t>(argc > 3 ? std::atoll(argv[3]) : 1000);
   const std::string leaf = argc > 4 ? argv[4] : "lane_path_belief";
-  const bool hold_out = argc > 5 && std::atoi(argv[5]) != 0;
-  const int readings = argc > 6 ? std::atoi(argv[6]) : 0;
-  const int rejuvenation = argc > 7 ? std::atoi(argv[7]) : 10;
-  const std::uint64_t seed = argc > 8 ? std::strtoull(argv[8], nullptr, 10) : 2;
-  const bool monte_carlo = argc > 9 && std::string(argv[9]) == "mc";
+  const int readings = argc > 5 ? std::atoi(argv[5]) : 0;
+  const int rejuvenation = argc > 6 ? std::atoi(argv[6]) : 10;
+  const std::uint64_t seed = argc > 7 ? std::strtoull(argv[7], nullptr, 10) : 2;
+  const std::string backup = argc > 8 ? argv[8] : "max";  // max | mc | double
+  if (backup != "max" && backup != "mc" && backup != "double") {
+    std::fprintf(stderr, "backup must be max, mc or double\n");
+    return 2;
+  }
   PassageConfig config;
   if (leaf == "lane")
     config.leaf = PassageLeaf::lane;
@@ -90,8 +100,8 @@ int main(int argc, char** argv) {
   const Passage model(config);
   LabecopOptions options;
   options.c = 1000.0;
-  options.hold_out_own = hold_out;
-  options.bellman_max = !monte_carlo;
+  options.bellman_max = backup != "mc";
+  options.double_max = backup == "double";
   const int num_actions = model.num_actions();
   const int scan = Passage::kScan;
   const double gamma = model.discount();
@@ -169,7 +179,7 @@ int main(int argc, char** argv) {
           }
           if (!from_world) {
             (in ? in_ess : out_ess).add(w * w / w2);
-            (in ? in_top : out_top).add(top / w);
+            (in ? in_top : out_top).add(100.0 * top / w);
           }
           const BeliefStats st = actor.belief_stats(act, obs);
           double best = kNegInf;
@@ -252,10 +262,10 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf(
-      "seed %llu, runs 0..%d, %lld episodes, %zu particles, leaf %s, hold_out_own %d, "
-      "rejuvenation %d\n",
+      "seed %llu, runs 0..%d, %lld episodes, %zu particles, leaf %s, rejuvenation %d, "
+      "backup %s\n",
       static_cast<unsigned long long>(seed), runs - 1, budget, particles, leaf.c_str(),
-      hold_out ? 1 : 0, rejuvenation);
+      rejuvenation, backup.c_str());
   returns.print("discounted return");
   scans.print("scans per run");
   std::printf("  collisions %d\n", collisions);
@@ -264,8 +274,8 @@ int main(int argc, char** argv) {
   if (readings > 0) {
     in_ess.print("posterior ESS, in-sample readings");
     out_ess.print("posterior ESS, held-out readings");
-    in_top.print("largest weight share, in-sample");
-    out_top.print("largest weight share, held-out");
+    in_top.print("largest weight share (%), in-sample");
+    out_top.print("largest weight share (%), held-out");
     in_tree.print("in-tree max below SCAN, in-sample");
     out_tree.print("in-tree max below SCAN, held-out");
     in_fresh.print("fresh search of the posterior, in-sample");

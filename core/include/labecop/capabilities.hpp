@@ -113,15 +113,6 @@ class BeliefLeaf {
   // s_last is the state after the last action; depth as in LeafHeuristic.
   virtual double value(std::span<const double> s_last, std::span<const int> actions,
                        std::span<const double> observations, int depth) = 0;
-  // value() with the root particles whose state equals the episode's start state s_first left
-  // out (LABECOP's hold_out_own, docs/solvers.md §LABECOP.10). The default ignores s_first: right
-  // for a leaf whose value does not re-weight the root particles by the episode's observations.
-  virtual double value_held_out(std::span<const double> s_first, std::span<const double> s_last,
-                                std::span<const int> actions, std::span<const double> observations,
-                                int depth) {
-    (void)s_first;
-    return value(s_last, actions, observations, depth);
-  }
 };
 
 class BeliefLeafFactory {

@@ -291,7 +291,6 @@ void LabecopPlanner::begin(const ParticleBelief& belief, int steps_left) {
     root_states_.insert(root_states_.end(), s.begin(), s.end());
   }
   if (reused) append_reused_roots();
-  if (options_.hold_out_own) group_root_classes();
   store_is_search_ = true;
 
   steps_left_ = std::max(1, steps_left);
@@ -446,12 +445,10 @@ void LabecopPlanner::sample_episode() {
   episode_obs_.clear();
   episode_actions_.clear();
 
-  if (options_.hold_out_own) hold_out(particle, true);
   Leaf leaf = descend(log_w0);
   const int length = static_cast<int>(episode_actions_.size());
   if (length >= steps_left_) leaf = Leaf::end_of_run;  // the run really ends there
   back_up(length, leaf_value(leaf, length));
-  if (options_.hold_out_own) hold_out(particle, false);
   if (length >= 1) exploration_.observe_return(depth_[0].value);
   insert_episode(length, static_cast<std::uint32_t>(particle));
 }
@@ -462,6 +459,7 @@ LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
   // Past depth_limit_ the leaf rule of sample_episode decides between 0 and the heuristic.
   for (int d = 1; d <= depth_limit_; ++d) {
     DepthScratch& at = depth_[static_cast<std::size_t>(d - 1)];
+    at.node = node;
     if (d == 1)
       load_root_stats(at.stats);
     else
@@ -476,7 +474,7 @@ LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
     if (choice.unvisited) return Leaf::heuristic;
     const std::int32_t child =
         nodes_[static_cast<std::size_t>(node)].child[static_cast<std::size_t>(choice.action)];
-    extract_into(d == 1 ? episode_root_logw() : std::span<const double>(at.logw),
+    extract_into(d == 1 ? root_logw() : std::span<const double>(at.logw),
                  nodes_[static_cast<std::size_t>(child)], choice.action, obs_,
                  depth_[static_cast<std::size_t>(d)]);
     node = child;
@@ -520,9 +518,9 @@ void LabecopPlanner::back_up(int length, double leaf) {
     double next = value;
     if (i < length && options_.bellman_max) {
       const DepthScratch& below = depth_[static_cast<std::size_t>(i)];
-      // With hold_out_own the own sample, whose state generated the readings, is not folded in.
-      next = backed_up_max(below.stats, below.action,
-                           options_.hold_out_own ? kNegInf : below.self_logw, value);
+      next = options_.double_max
+                 ? double_max(below, value)
+                 : backed_up_max(below.stats, below.action, below.self_logw, value);
     }
     value = at.reward + gamma * next;
     at.value = value;
@@ -534,9 +532,6 @@ double LabecopPlanner::leaf_value(Leaf leaf, int length) {
   const std::span<const double> s_last(
       episode_states_.data() + static_cast<std::size_t>(length) * dim_, dim_);
   if (model_.is_terminal(s_last)) return 0.0;
-  if (belief_leaf_ && options_.hold_out_own)
-    return belief_leaf_->value_held_out({episode_states_.data(), dim_}, s_last, episode_actions_,
-                                        episode_obs_, length + 1);
   if (belief_leaf_) return belief_leaf_->value(s_last, episode_actions_, episode_obs_, length + 1);
   return leaf_(s_last, episode_actions_.back(), length + 1, rng_);
 }
@@ -649,9 +644,9 @@ const ParamBinder<LabecopOptions>& labecop_params() {
                 "with reuse_episodes: keep nothing when the kept episodes' effective sample "
                 "size is below this",
                 0.0)
-          .boolean(&LabecopOptions::hold_out_own, "hold_out_own",
-                   "leave the episode's own start state out of the beliefs it extracts, of its "
-                   "backup and of the belief leaf (its readings are then held-out, as real ones)");
+          .boolean(&LabecopOptions::double_max, "double_max",
+                   "Bellman-max backup with the double estimator: the best action chosen on one "
+                   "half of a belief's classes, valued on the other (against the max's optimism)");
   return binder;
 }
 

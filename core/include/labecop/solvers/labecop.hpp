@@ -40,10 +40,9 @@ struct LabecopOptions {
   // Keep the episodes of the executed action across a real step (docs/solvers.md §LABECOP.8).
   bool reuse_episodes = false;
   double min_reuse_ess = 10.0;  // below this effective sample size nothing is kept
-  // Leave the episode's own start state out of the beliefs it extracts, of its backup and of
-  // the belief leaf (docs/solvers.md §LABECOP.10): its readings come from a state outside the
-  // particles it is re-weighted over, as a real reading does.
-  bool hold_out_own = false;
+  // Bellman-max backup with the double estimator (docs/solvers.md §LABECOP.5): the action is
+  // chosen on one half of the belief's classes and valued on the other.
+  bool double_max = false;
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -158,6 +157,7 @@ class LabecopPlanner final : public Planner {
     int action = 0;
     double reward = 0.0;
     double value = 0.0;
+    std::int32_t node = 0;  // the trie node of this depth
   };
   struct EpisodeEnd {
     std::uint32_t node = 0, cls = 0;  // the class the episode ends in (node 0: the particle)
@@ -178,16 +178,7 @@ class LabecopPlanner final : public Planner {
                   std::span<const double> o, DepthScratch& next);
   void drop_negligible(DepthScratch& next) const;  // below the truncation
   void subsample(DepthScratch& next);              // to options_.max_extracted classes
-  // The root log-weights an episode's depth-2 extraction starts from: with hold_out_own, those of
-  // the root classes whose state is the episode's own start state are -inf.
   std::span<const double> root_logw() const { return root_log_w0_; }
-  std::span<const double> episode_root_logw() const {
-    return options_.hold_out_own ? std::span<const double>(held_log_w0_) : root_logw();
-  }
-  // hold_out_own (labecop_hold_out.cpp): groups the root classes by identical state, once per
-  // step; hold_out() sets the group of `particle` to -inf in held_log_w0_ (on) or back (off).
-  void group_root_classes();
-  void hold_out(std::size_t particle, bool on);
   // Extracts along the prefix into depth_; the node reached, or kNoNode.
   std::size_t walk_prefix(std::span<const int> actions, std::span<const double> observations);
   // One episode: descend() selects and steps down to its leaf, filling
@@ -197,6 +188,9 @@ class LabecopPlanner final : public Planner {
   void load_root_stats(BeliefStats& stats) const;
   StepResult step_episode(int action, double& self_logw);
   void back_up(int length, double leaf);
+  // double_max's Q̂⁺ maximum at `at` (labecop_double.cpp), own sample folded in as in
+  // backed_up_max; falls back to backed_up_max when no action has weight in both halves.
+  double double_max(const DepthScratch& at, double self_value);
   double leaf_value(Leaf leaf, int length);
   void insert_episode(int length, std::uint32_t particle);
   std::uint32_t find_or_add_class(Node& node, std::uint32_t parent, std::span<const double> s);
@@ -257,11 +251,9 @@ class LabecopPlanner final : public Planner {
   std::vector<double> batch_states_, batch_logz_;
   std::vector<std::uint32_t> active_;  // scratch of subsample()
   std::vector<int> ties_;
+  std::vector<double> halves_;  // double_max: W and Σ w·V per action and half
   std::vector<double> next_state_, obs_;
   std::uint64_t reweighted_ = 0;
-  // hold_out_own: the root classes grouped by identical state (CSR), and the group of each.
-  std::vector<double> held_log_w0_;
-  std::vector<std::uint32_t> group_of_, group_start_, group_members_;
 
   // Episode reuse state (labecop_reuse.cpp).
   bool store_is_search_ = false;  // the store is the search of the last begin()
