@@ -3,11 +3,11 @@
 // get worse with more episodes?".
 //
 //   passage_holdout_probe RUNS E [particles=1000] [leaf=lane_path_belief] [readings=0]
-//                         [rejuvenation=10] [seed=2] [max|mc|double]
+//                         [rejuvenation=10] [seed=2] [max|mc]
 //
 // Plays runs 0..RUNS-1 of `seed` as the CLI does (LABECOP, c = 1000, E episodes per
-// step, `particles` root particles, `leaf`, the real belief rejuvenated, the backup:
-// bellman_max, monte_carlo or bellman_max with double_max) and prints
+// step, `particles` root particles, `leaf`, the real belief rejuvenated, the backup
+// bellman_max or monte_carlo) and prints
 // the promise of every step, (Q̂(a) − r)/γ, against the next step's root max, after
 // a SCAN and after a move (mean ± 1.96 standard errors), with the runs' returns.
 // With readings = K > 0, at every step where the run scans:
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: passage_holdout_probe RUNS E [particles] [leaf] [readings] "
-                 "[rejuvenation] [seed] [max|mc|double]\n");
+                 "[rejuvenation] [seed] [max|mc]\n");
     return 2;
   }
   const int runs = std::atoi(argv[1]);
@@ -83,9 +83,9 @@ int main(int argc, char** argv) {
   const int readings = argc > 5 ? std::atoi(argv[5]) : 0;
   const int rejuvenation = argc > 6 ? std::atoi(argv[6]) : 10;
   const std::uint64_t seed = argc > 7 ? std::strtoull(argv[7], nullptr, 10) : 2;
-  const std::string backup = argc > 8 ? argv[8] : "max";  // max | mc | double
-  if (backup != "max" && backup != "mc" && backup != "double") {
-    std::fprintf(stderr, "backup must be max, mc or double\n");
+  const std::string backup = argc > 8 ? argv[8] : "max";  // max | mc
+  if (backup != "max" && backup != "mc") {
+    std::fprintf(stderr, "backup must be max or mc\n");
     return 2;
   }
   PassageConfig config;
@@ -101,7 +101,6 @@ int main(int argc, char** argv) {
   LabecopOptions options;
   options.c = 1000.0;
   options.bellman_max = backup != "mc";
-  options.double_max = backup == "double";
   const int num_actions = model.num_actions();
   const int scan = Passage::kScan;
   const double gamma = model.discount();

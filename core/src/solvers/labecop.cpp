@@ -459,7 +459,6 @@ LabecopPlanner::Leaf LabecopPlanner::descend(double log_w0) {
   // Past depth_limit_ the leaf rule of sample_episode decides between 0 and the heuristic.
   for (int d = 1; d <= depth_limit_; ++d) {
     DepthScratch& at = depth_[static_cast<std::size_t>(d - 1)];
-    at.node = node;
     if (d == 1)
       load_root_stats(at.stats);
     else
@@ -518,9 +517,7 @@ void LabecopPlanner::back_up(int length, double leaf) {
     double next = value;
     if (i < length && options_.bellman_max) {
       const DepthScratch& below = depth_[static_cast<std::size_t>(i)];
-      next = options_.double_max
-                 ? double_max(below, value)
-                 : backed_up_max(below.stats, below.action, below.self_logw, value);
+      next = backed_up_max(below.stats, below.action, below.self_logw, value);
     }
     value = at.reward + gamma * next;
     at.value = value;
@@ -643,10 +640,7 @@ const ParamBinder<LabecopOptions>& labecop_params() {
           .real(&LabecopOptions::min_reuse_ess, "min_reuse_ess",
                 "with reuse_episodes: keep nothing when the kept episodes' effective sample "
                 "size is below this",
-                0.0)
-          .boolean(&LabecopOptions::double_max, "double_max",
-                   "Bellman-max backup with the double estimator: the best action chosen on one "
-                   "half of a belief's classes, valued on the other (against the max's optimism)");
+                0.0);
   return binder;
 }
 

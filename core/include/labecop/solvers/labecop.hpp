@@ -40,9 +40,6 @@ struct LabecopOptions {
   // Keep the episodes of the executed action across a real step (docs/solvers.md §LABECOP.8).
   bool reuse_episodes = false;
   double min_reuse_ess = 10.0;  // below this effective sample size nothing is kept
-  // Bellman-max backup with the double estimator (docs/solvers.md §LABECOP.5): the action is
-  // chosen on one half of the belief's classes and valued on the other.
-  bool double_max = false;
 };
 
 // The statistics of one belief LABECOP extracted, on the exp(logw - shift) scale.
@@ -157,7 +154,6 @@ class LabecopPlanner final : public Planner {
     int action = 0;
     double reward = 0.0;
     double value = 0.0;
-    std::int32_t node = 0;  // the trie node of this depth
   };
   struct EpisodeEnd {
     std::uint32_t node = 0, cls = 0;  // the class the episode ends in (node 0: the particle)
@@ -188,9 +184,6 @@ class LabecopPlanner final : public Planner {
   void load_root_stats(BeliefStats& stats) const;
   StepResult step_episode(int action, double& self_logw);
   void back_up(int length, double leaf);
-  // double_max's Q̂⁺ maximum at `at` (labecop_double.cpp), own sample folded in as in
-  // backed_up_max; falls back to backed_up_max when no action has weight in both halves.
-  double double_max(const DepthScratch& at, double self_value);
   double leaf_value(Leaf leaf, int length);
   void insert_episode(int length, std::uint32_t particle);
   std::uint32_t find_or_add_class(Node& node, std::uint32_t parent, std::span<const double> s);
@@ -251,7 +244,6 @@ class LabecopPlanner final : public Planner {
   std::vector<double> batch_states_, batch_logz_;
   std::vector<std::uint32_t> active_;  // scratch of subsample()
   std::vector<int> ties_;
-  std::vector<double> halves_;  // double_max: W and Σ w·V per action and half
   std::vector<double> next_state_, obs_;
   std::uint64_t reweighted_ = 0;
 
