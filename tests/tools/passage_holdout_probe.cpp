@@ -138,7 +138,8 @@ int main(int argc, char** argv) {
     for (int t = 0; t < model.max_steps() && !model.is_terminal(world); ++t) {
       const int action = agent.plan({0.0, budget}, model.max_steps() - t);
       const double now_max = root_max(actor, num_actions);
-      if (std::isfinite(promise)) (last_action == scan ? after_scan : after_move).add(promise - now_max);
+      if (std::isfinite(promise))
+        (last_action == scan ? after_scan : after_move).add(promise - now_max);
       if (std::isfinite(real_fresh) && last_action == scan) {
         real_found_gap.add(real_fresh - now_max);
         resampled_found_gap.add(real_resampled - now_max);
