@@ -3,7 +3,7 @@
 // get worse with more episodes?".
 //
 //   passage_holdout_probe RUNS E [particles=1000] [leaf=lane_path_belief] [readings=0]
-//                         [rejuvenation=10] [seed=2] [max|mc]
+//                         [rejuvenation=10] [seed=2] [max|mc] [max_depth=0]
 //
 // Plays runs 0..RUNS-1 of `seed` as the CLI does (LABECOP, c = 1000, E episodes per
 // step, `particles` root particles, `leaf`, the real belief rejuvenated, the backup
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: passage_holdout_probe RUNS E [particles] [leaf] [readings] "
-                 "[rejuvenation] [seed] [max|mc]\n");
+                 "[rejuvenation] [seed] [max|mc] [max_depth]\n");
     return 2;
   }
   const int runs = std::atoi(argv[1]);
@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   LabecopOptions options;
   options.c = 1000.0;
   options.bellman_max = backup != "mc";
+  options.max_depth = argc > 9 ? std::atoi(argv[9]) : 0;  // 0: the default cap
   const int num_actions = model.num_actions();
   const int scan = Passage::kScan;
   const double gamma = model.discount();
