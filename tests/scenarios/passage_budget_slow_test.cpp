@@ -46,3 +46,39 @@ TEST(PassageBudgetSlow, MoreEpisodesAreNotWorseAndDoNotCollide) {
   EXPECT_EQ(large.collisions, 0);
   EXPECT_GE(large.goal_rate, 0.9);
 }
+
+// The same question with the search cut at depth 2 (`max_depth = 2`): below a
+// SCAN the maximum over LABECOP's weighted beliefs is optimistic and the bias
+// builds with the depth (docs/results.md "Does LABECOP get worse with more
+// episodes?": a weighted search of one posterior is 30-34 above the same
+// posterior resampled with the default depth, 5.0 ± 11.6 at depth 2), and the
+// `lane_path_belief` leaf, which values every lane on the same re-weighted
+// particles, takes over below that depth. Seed 3, which none of the figures
+// used; the bound was fixed before this test first ran.
+TEST(PassageBudgetSlow, ShallowSearchMoreEpisodesAreNotWorse) {
+  const int runs = 32;
+  const double c = 1000.0;
+  const int moves = 10;
+  PassageConfig config;
+  config.leaf = PassageLeaf::lane_path_belief;
+  const Passage model(config);
+  LabecopOptions options;
+  options.c = c;
+  options.max_depth = 2;
+  auto make = [&](const Passage& m, std::uint64_t s) {
+    return std::make_unique<LabecopPlanner>(m, options, s);
+  };
+  const Summary small = run_many_with(model, runs, 1000, 3, make, moves);
+  const Summary large = run_many_with(model, runs, 4000, 3, make, moves);
+  print("lane_path_belief, max_depth 2, 1000 episodes", small, 1000, c);
+  print("lane_path_belief, max_depth 2, 4000 episodes", large, 4000, c);
+  double diff = 0.0;
+  for (int i = 0; i < runs; ++i) diff += (large.returns[i] - small.returns[i]) / runs;
+  std::printf("paired mean difference (4000 - 1000): %.1f\n", diff);
+  // At depth 2 the paired differences without collisions have a standard
+  // deviation of about 21 (seed 2) to 33 (seed 1), a standard error of at most
+  // 6 over 32 runs: -20 is more than 3 of them below 0, and one extra collision
+  // at the larger budget (about -1,500 / 32 = -47 on the mean) fails it.
+  EXPECT_GE(diff, -20.0);
+  EXPECT_GE(large.goal_rate, 0.9);
+}
