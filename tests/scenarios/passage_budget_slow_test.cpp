@@ -36,8 +36,10 @@ TEST(PassageBudgetSlow, MoreEpisodesAreNotWorseAndDoNotCollide) {
   // the mean by about 1,500 / 16 = 94).
   // Measured here: 529.6 ± 45.5 at 1,000, 483.6 ± 69.6 at 4,000, difference
   // -46.0, no collision: the larger budget scans more (2.69 against 2.06 scans
-  // per run), a loss docs/results.md reports and does not explain. The bound
-  // was fixed before this run and is kept; it is close to failing.
+  // per run): the Bellman max over the weighted beliefs below a SCAN is
+  // optimistic and the bias grows with the depth (docs/results.md; the test
+  // below cuts the depth). The bound was fixed before this run and is kept; it
+  // is close to failing.
   EXPECT_GE(diff, -50.0);
   // With the exact posterior the collisions left are the risks the posterior
   // prices (about 2% on run 6 of seed 1, docs/results.md); on these seeds there
