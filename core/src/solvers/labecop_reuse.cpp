@@ -73,8 +73,9 @@ void LabecopPlanner::update(int action, std::span<const double> o, const Particl
   const std::int64_t cap = options_.max_reused_episodes == LabecopOptions::kCapFreshEpisodes
                                ? stats_.episodes
                                : options_.max_reused_episodes;
-  reuse_before_cap_ = static_cast<std::size_t>(sum_kept(vn));
-  const bool thin = cap > 0 && sum_kept(vn) > static_cast<double>(cap);
+  const double kept = sum_kept(vn);
+  reuse_before_cap_ = static_cast<std::size_t>(kept);
+  const bool thin = cap > 0 && kept > static_cast<double>(cap);
   if (thin) thin_units(v, log_scale, std::log(reuse_ess_ * mean_w0), cap);
   rebuild_from(v, updated, log_scale, thin);
 
