@@ -6,6 +6,7 @@
 
 #include "internal.hpp"
 #include "labecop/belief.hpp"
+#include "labecop/model.hpp"
 
 namespace lbc_detail {
 
@@ -17,6 +18,26 @@ int check_finite(const char* fn, const char* arg, const double* values, std::siz
                    "; the values must be finite");
   }
   return LBC_OK;
+}
+
+int check_states(const char* fn, const char* arg, const labecop::Model& m, const double* values,
+                 std::size_t n_rows) {
+  const auto dim = static_cast<std::size_t>(m.state_dim());
+  if (int s = check_finite(fn, arg, values, n_rows * dim)) return s;
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    const std::string why = m.state_error({values + i * dim, dim});
+    if (why.empty()) continue;
+    const std::string row = n_rows > 1 ? " row " + std::to_string(i) + ": state" : "";
+    return invalid(std::string(fn) + ": " + arg + row + why);
+  }
+  return LBC_OK;
+}
+
+int check_observation(const char* fn, const char* arg, const labecop::Model& m, const double* obs) {
+  const auto dim = static_cast<std::size_t>(m.obs_dim());
+  if (int s = check_finite(fn, arg, obs, dim)) return s;
+  const std::string why = m.observation_error({obs, dim});
+  return why.empty() ? LBC_OK : invalid(std::string(fn) + ": " + arg + why);
 }
 
 int check_particle_count(const char* fn, std::size_t n_particles) {

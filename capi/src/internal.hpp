@@ -48,6 +48,14 @@ inline int invalid(const std::string& message) { return set_error(LBC_EINVAL, me
 // the argument and the first bad element ("lbc_model_step: state[1] is NaN").
 int check_finite(const char* fn, const char* arg, const double* values, std::size_t n);
 
+// LBC_OK when the n_rows states in `values` (state_dim() each) are finite and
+// states of the model (Model::state_error); else LBC_EINVAL naming the
+// function, the row when there are several, and the bad element.
+int check_states(const char* fn, const char* arg, const labecop::Model& m, const double* values,
+                 std::size_t n_rows);
+// The same for one observation (Model::observation_error).
+int check_observation(const char* fn, const char* arg, const labecop::Model& m, const double* obs);
+
 // LBC_OK when n_particles is in [1, kMaxParticles], the range of [planning]
 // particles; else LBC_EINVAL naming the function and the limit.
 int check_particle_count(const char* fn, std::size_t n_particles);

@@ -146,7 +146,7 @@ LBC_API int lbc_model_step(const lbc_model* model, const double* state, size_t s
     if (int s = check_len(next_state_len, m.state_dim(), "next_state")) return s;
     if (int s = check_len(obs_len, m.obs_dim(), "obs")) return s;
     if (int s = check_action(m, action)) return s;
-    if (int s = check_finite("lbc_model_step", "state", state, state_len)) return s;
+    if (int s = check_states("lbc_model_step", "state", m, state, 1)) return s;
     const labecop::StepResult r = m.step({state, state_len}, action, *rng->stream,
                                          {next_state, next_state_len}, {obs, obs_len});
     if (!std::isfinite(r.reward))
@@ -168,8 +168,8 @@ LBC_API int lbc_model_obs_log_density(const lbc_model* model, const double* next
     if (int s = check_len(state_len, m.state_dim(), "next_state")) return s;
     if (int s = check_len(obs_len, m.obs_dim(), "obs")) return s;
     if (int s = check_action(m, action)) return s;
-    if (int s = check_finite("lbc_model_obs_log_density", "next_state", next_state, state_len))
-      return s;
+    if (int s = check_states("lbc_model_obs_log_density", "next_state", m, next_state, 1)) return s;
+    // Not observation_error: Z of an observation outside the model's set is 0 (log -inf).
     if (int s = check_finite("lbc_model_obs_log_density", "obs", obs, obs_len)) return s;
     *out = labecop::checked_log_density(
         m.obs_log_density({next_state, state_len}, action, {obs, obs_len}), m, action);
@@ -185,7 +185,7 @@ LBC_API int lbc_model_is_terminal(const lbc_model* model, const double* state, s
     std::lock_guard<std::mutex> lock(model->mutex);
     const labecop::Model& m = *model->instance;
     if (int s = check_len(state_len, m.state_dim(), "state")) return s;
-    if (int s = check_finite("lbc_model_is_terminal", "state", state, state_len)) return s;
+    if (int s = check_states("lbc_model_is_terminal", "state", m, state, 1)) return s;
     *terminal = m.is_terminal({state, state_len}) ? 1 : 0;
     return LBC_OK;
   });

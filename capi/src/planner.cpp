@@ -80,7 +80,8 @@ LBC_API int lbc_planner_set_belief(lbc_planner* planner, const double* states, s
     if (!planner || !states) return invalid("lbc_planner_set_belief: planner or states is NULL");
     if (int s = check_particle_count("lbc_planner_set_belief", n_particles)) return s;
     const auto dim = static_cast<std::size_t>(planner->agent.model().state_dim());
-    if (int s = check_finite("lbc_planner_set_belief", "states", states, n_particles * dim))
+    if (int s = check_states("lbc_planner_set_belief", "states", planner->agent.model(), states,
+                             n_particles))
       return s;
     bool any_finite = false;
     for (std::size_t i = 0; log_weights && i < n_particles; ++i) {
@@ -129,7 +130,7 @@ LBC_API int lbc_planner_update(lbc_planner* planner, int action, const double* o
     if (obs_len != static_cast<std::size_t>(m.obs_dim()))
       return invalid("lbc_planner_update: obs has " + std::to_string(obs_len) +
                      " values; the model's observations have " + std::to_string(m.obs_dim()));
-    if (int s = check_finite("lbc_planner_update", "obs", obs, obs_len)) return s;
+    if (int s = check_observation("lbc_planner_update", "obs", m, obs)) return s;
     const std::span<const double> o(obs, obs_len);
     // The ABI is not told whether the real system terminated: a caller stops
     // updating when its episode ends.

@@ -1,7 +1,9 @@
 #include "labecop/model.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "labecop/error.hpp"
 
@@ -37,6 +39,14 @@ double checked_log_density(double value, const Model& model, int action) {
 
 void check_log_densities(std::span<const double> values, const Model& model, int action) {
   for (double v : values) checked_log_density(v, model, action);
+}
+
+std::string integer_error(std::size_t index, double x, int lo, int hi, const std::string& meaning) {
+  if (x >= lo && x <= hi && x == std::floor(x)) return {};
+  std::ostringstream out;
+  out << '[' << index << "] = " << std::setprecision(17) << x << " is not " << meaning
+      << " (an integer in " << lo << ".." << hi << ')';
+  return out.str();
 }
 
 }  // namespace labecop

@@ -152,6 +152,11 @@ int LightDark1D::default_policy_action(std::span<const double> states,
   return best;
 }
 
+std::string LightDark1D::state_error(std::span<const double> s) const {
+  return integer_error(0, s[0], -config_.clamp, config_.clamp + 1,
+                       "a position, or clamp + 1 for the terminal state");
+}
+
 void LightDark1D::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   lo[0] = -config_.clamp;
   hi[0] = config_.clamp;

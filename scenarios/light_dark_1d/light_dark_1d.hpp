@@ -54,6 +54,8 @@ class LightDark1D final : public Model,
   bool predict_gaussian_observation(std::span<const double> s_next, int action,
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[0] == terminal_; }
+  // Positions are integers in -clamp..clamp; clamp + 1 is the terminal state.
+  std::string state_error(std::span<const double> s) const override;
   bool is_observation_informative(int action) const override { return action != kDeclare; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;

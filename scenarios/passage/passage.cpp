@@ -149,6 +149,14 @@ bool Passage::predict_gaussian_observation(std::span<const double> s_next, int a
   return true;
 }
 
+std::string Passage::state_error(std::span<const double> s) const {
+  if (cell_of(s[0], s[1]) < 0)
+    return "[0..1] = (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) +
+           ") is not a cell of the lattice";
+  const std::size_t k = status_index();
+  return integer_error(k, s[k], 0, 2, "a status (0 alive, 1 collided, 2 goal)");
+}
+
 void Passage::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   // Ranges from any robot centre in F to any centre in an obstacle's region;
   // noisy readings can fall outside, the bounds only scale distances.

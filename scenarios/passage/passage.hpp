@@ -56,6 +56,8 @@ class Passage final : public Model,
   bool predict_gaussian_observation(std::span<const double> s_next, int action,
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[status_index()] != kAlive; }
+  // The robot stands on a lattice cell and the status is alive, collided or goal.
+  std::string state_error(std::span<const double> s) const override;
   bool is_observation_informative(int action) const override { return action == kScan; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;
   std::unique_ptr<BeliefLeaf> make_belief_leaf() const override;

@@ -259,6 +259,20 @@ int RockSample::rollout_action(std::span<const double> s, Rng& rng) const {
   return legal[rng.below(static_cast<std::uint64_t>(n))];
 }
 
+std::string RockSample::state_error(std::span<const double> s) const {
+  const int last = config_.size - 1;
+  std::string e = integer_error(0, s[0], 0, last, "the robot's x");
+  if (e.empty()) e = integer_error(1, s[1], 0, last, "the robot's y");
+  if (e.empty()) e = integer_error(2, s[2], 0, (1 << config_.rocks) - 1, "a mask of good rocks");
+  if (e.empty()) e = integer_error(3, s[3], 0, 1, "the terminal flag");
+  return e;
+}
+
+std::string RockSample::observation_error(std::span<const double> o) const {
+  if (o[0] == kBad || o[0] == kGood || o[0] == kNone) return {};
+  return "[0] = " + std::to_string(o[0]) + " is not an observation (0 bad, 1 good, 2 none)";
+}
+
 void RockSample::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   lo[0] = 0.0;
   hi[0] = 2.0;

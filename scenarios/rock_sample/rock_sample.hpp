@@ -60,6 +60,8 @@ class RockSample final : public Model,
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double> s) const override { return s[3] != 0.0; }
+  std::string state_error(std::span<const double> s) const override;
+  std::string observation_error(std::span<const double> o) const override;
   bool is_observation_informative(int action) const override { return action >= kFirstCheck; }
   int rollout_action(std::span<const double> s, Rng& rng) const override;
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;

@@ -241,6 +241,18 @@ double Tag::obs_log_density(std::span<const double> s_next, int, std::span<const
                                                                                           : kNegInf;
 }
 
+std::string Tag::state_error(std::span<const double> s) const {
+  const int last = num_cells() - 1;
+  std::string e = integer_error(0, s[0], 0, last, "a cell of the robot");
+  if (e.empty()) e = integer_error(1, s[1], 0, last, "a cell of the opponent");
+  if (e.empty()) e = integer_error(2, s[2], 0, 1, "the terminal flag");
+  return e;
+}
+
+std::string Tag::observation_error(std::span<const double> o) const {
+  return integer_error(0, o[0], 0, num_cells(), "a cell, or num_cells() for 'same cell'");
+}
+
 void Tag::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   lo[0] = 0.0;
   hi[0] = num_cells();

@@ -48,6 +48,8 @@ class Tag final : public Model,
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double> s) const override { return s[2] != 0.0; }
+  std::string state_error(std::span<const double> s) const override;
+  std::string observation_error(std::span<const double> o) const override;
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;
 
   void reward_bounds(double& r_min, double& r_max) const override;

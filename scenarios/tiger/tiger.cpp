@@ -46,6 +46,16 @@ double Tiger::obs_log_density(std::span<const double> s_next, int action,
   return std::log(names_tiger ? kAccuracy : 1.0 - kAccuracy);
 }
 
+std::string Tiger::state_error(std::span<const double> s) const {
+  return integer_error(0, s[0], kTigerLeft, kTigerRight, "the tiger's door");
+}
+
+std::string Tiger::observation_error(std::span<const double> o) const {
+  if (o[0] == kHearLeft || o[0] == kHearRight || o[0] == kNone) return {};
+  return "[0] = " + std::to_string(o[0]) +
+         " is not an observation (0 hear-left, 1 hear-right, -1 none)";
+}
+
 void Tiger::observation_bounds(std::span<double> lo, std::span<double> hi) const {
   lo[0] = kHearLeft;
   hi[0] = kHearRight;

@@ -46,6 +46,8 @@ class Tiger final : public Model,
   double obs_log_density(std::span<const double> s_next, int action,
                          std::span<const double> o) const override;
   bool is_terminal(std::span<const double>) const override { return false; }
+  std::string state_error(std::span<const double> s) const override;
+  std::string observation_error(std::span<const double> o) const override;
   double heuristic(std::span<const double>, int, int) const override { return 0.0; }
   bool is_observation_informative(int action) const override { return action == kListen; }
   void observation_bounds(std::span<double> lo, std::span<double> hi) const override;

@@ -1,6 +1,7 @@
 /* The C ABI refuses what an experiment file may not hold: counts beyond the
    limits of [planning], NaN and infinities in caller states, weights and
-   observations, bad budgets, and paths that are not regular files. Each
+   observations, states and observations a discrete model does not have (a
+   huge or fractional index), bad budgets, and paths that are not regular files. Each
    refusal is LBC_EINVAL (or LBC_EIO for a path) with a message naming the
    argument (docs/c-api.md §Errors). */
 #include <math.h>
@@ -63,6 +64,82 @@ static void test_non_finite_values(const lbc_model* m, lbc_planner* p) {
   CHECK_OK(lbc_planner_set_belief(p, good, 2, NULL));
   CHECK_REFUSED(lbc_planner_update(p, 0, &nan_obs, 1), LBC_EINVAL,
                 "lbc_planner_update: obs[0] is NaN; the values must be finite");
+  lbc_rng_free(rng);
+}
+
+/* Discrete models keep indices in doubles; a state such as 1e300 or 2.5 was
+   cast to int inside the model (undefined behaviour; out-of-bounds reads in
+   tag). The fuzz target fuzz_capi_calls found it in tiger. */
+static void test_states_outside_the_model(void) {
+  lbc_model *tiger = NULL, *tag = NULL, *rocks = NULL, *ld = NULL, *passage = NULL;
+  lbc_rng* rng = NULL;
+  CHECK_OK(lbc_rng_create(&rng, 1));
+  CHECK_OK(lbc_model_create(&tiger, "tiger", NULL));
+  CHECK_OK(lbc_model_create(&tag, "tag", NULL));
+  CHECK_OK(lbc_model_create(&rocks, "rock_sample", NULL));
+  CHECK_OK(lbc_model_create(&ld, "light_dark_1d", NULL));
+  CHECK_OK(lbc_model_create(&passage, "passage", NULL));
+  if (!tiger || !tag || !rocks || !ld || !passage || !rng) return;
+  double next[16] = {0}, obs[8] = {0}, reward = 0.0, density = 0.0;
+  int terminal = 0;
+
+  const double huge = 1e300, half = 0.5, door = 1.0;
+  CHECK_REFUSED(lbc_model_step(tiger, &huge, 1, 0, rng, next, 1, obs, 1, &reward, &terminal),
+                LBC_EINVAL,
+                "lbc_model_step: state[0] = 1.0000000000000001e+300 is not the tiger's door "
+                "(an integer in 0..1)");
+  CHECK_REFUSED(lbc_model_is_terminal(tiger, &half, 1, &terminal), LBC_EINVAL,
+                "lbc_model_is_terminal: state[0] = 0.5 is not the tiger's door");
+  CHECK_OK(lbc_model_step(tiger, &door, 1, 0, rng, next, 1, obs, 1, &reward, &terminal));
+  /* An observation outside the model's set has density 0, not an error. */
+  const double odd_obs = 0.5;
+  CHECK_OK(lbc_model_obs_log_density(tiger, &door, 1, 0, &odd_obs, 1, &density));
+  CHECK(density == -INFINITY);
+
+  const double tag_state[3] = {3.0, 30.0, 0.0}, tag_ok[3] = {3.0, 28.0, 0.0};
+  CHECK_REFUSED(lbc_model_obs_log_density(tag, tag_state, 3, 0, obs, 1, &density), LBC_EINVAL,
+                "lbc_model_obs_log_density: next_state[1] = 30 is not a cell of the opponent "
+                "(an integer in 0..28)");
+  CHECK_OK(lbc_model_step(tag, tag_ok, 3, 0, rng, next, 3, obs, 1, &reward, &terminal));
+
+  const double rock_state[4] = {0.0, 3.0, 256.0, 0.0};
+  CHECK_REFUSED(lbc_model_step(rocks, rock_state, 4, 0, rng, next, 4, obs, 1, &reward, &terminal),
+                LBC_EINVAL, "state[2] = 256 is not a mask of good rocks (an integer in 0..255)");
+
+  const double ld_state = 62.0, ld_terminal = 61.0;
+  CHECK_REFUSED(lbc_model_step(ld, &ld_state, 1, 0, rng, next, 1, obs, 1, &reward, &terminal),
+                LBC_EINVAL, "state[0] = 62 is not a position, or clamp + 1 for the terminal state");
+  CHECK_OK(lbc_model_is_terminal(ld, &ld_terminal, 1, &terminal));
+  CHECK(terminal == 1);
+
+  lbc_model_info info;
+  CHECK_OK(lbc_model_info_init(&info, sizeof info));
+  CHECK_OK(lbc_model_get_info(passage, &info));
+  CHECK_OK(lbc_model_sample_initial_state(passage, rng, next, (size_t)info.state_dim));
+  next[0] += 0.3; /* off the lattice */
+  CHECK_REFUSED(lbc_model_is_terminal(passage, next, (size_t)info.state_dim, &terminal), LBC_EINVAL,
+                "lbc_model_is_terminal: state[0..1] = (");
+
+  /* Beliefs and observations given to a planner. */
+  lbc_planner* p = NULL;
+  CHECK_OK(lbc_planner_create(&p, tag, "pomcp", NULL, 3));
+  if (p) {
+    const double particles[6] = {1.0, 2.0, 0.0, 1.0, 2.5, 0.0};
+    CHECK_REFUSED(lbc_planner_set_belief(p, particles, 2, NULL), LBC_EINVAL,
+                  "lbc_planner_set_belief: states row 1: state[1] = 2.5 is not a cell of the "
+                  "opponent");
+    CHECK_OK(lbc_planner_set_belief(p, particles, 1, NULL));
+    const double far_cell = 1e9;
+    CHECK_REFUSED(lbc_planner_update(p, 0, &far_cell, 1), LBC_EINVAL,
+                  "lbc_planner_update: obs[0] = 1000000000 is not a cell, or num_cells() for "
+                  "'same cell' (an integer in 0..29)");
+  }
+  lbc_planner_free(p);
+  lbc_model_free(passage);
+  lbc_model_free(ld);
+  lbc_model_free(rocks);
+  lbc_model_free(tag);
+  lbc_model_free(tiger);
   lbc_rng_free(rng);
 }
 
@@ -142,6 +219,7 @@ int main(void) {
   }
   lbc_planner_free(p);
   lbc_model_free(m);
+  test_states_outside_the_model();
   test_paths();
   test_seeds();
   if (failures) fprintf(stderr, "%d failure(s)\n", failures);

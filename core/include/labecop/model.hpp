@@ -63,6 +63,17 @@ class Model {
   // False when log Z is constant over states for this action (no re-weighting).
   virtual bool is_observation_informative(int /*action*/) const { return true; }
 
+  // ---- Checks of values from outside -------------------------------------
+  // Why s is not one of the model's states, or "" when it is. The C ABI asks
+  // before a host's state reaches the model: a discrete model stores indices
+  // as doubles, and reading 1e300 or 2.5 as an index is undefined behaviour.
+  // Default: every finite vector is a state (the ABI has checked finiteness).
+  virtual std::string state_error(std::span<const double> /*s*/) const { return {}; }
+  // The same for an observation a host gives a planner: solvers keep it in
+  // histories that may read it as an index. (obs_log_density itself must take
+  // any finite observation; it returns -inf for one outside the model's set.)
+  virtual std::string observation_error(std::span<const double> /*o*/) const { return {}; }
+
   // ---- Optional capabilities (capabilities.hpp) ----------------------------
   // The model's capability C, or nullptr. Solvers ask once, when they are built.
   template <class C>
@@ -89,5 +100,9 @@ class ModelFactory {
 // bad numbers are reported where they appear instead of poisoning a belief.
 double checked_log_density(double value, const Model& model, int action);
 void check_log_densities(std::span<const double> values, const Model& model, int action);
+
+// For state_error and observation_error: "" when x is an integer in [lo, hi];
+// else "[index] = x is not <meaning> (an integer in lo..hi)".
+std::string integer_error(std::size_t index, double x, int lo, int hi, const std::string& meaning);
 
 }  // namespace labecop
