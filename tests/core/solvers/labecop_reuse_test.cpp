@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "labecop/config.hpp"
 #include "labecop/error.hpp"
@@ -16,6 +14,7 @@
 #include "labecop/simulator.hpp"
 #include "labecop/solvers/labecop.hpp"
 #include "light_dark_1d/light_dark_1d.hpp"
+#include "thread_count_runs.hpp"
 
 using namespace labecop;
 
@@ -291,10 +290,7 @@ TEST(LabecopReuse, SameSeedSameRunsAndEpisodesAreReused) {
 }
 
 TEST(LabecopReuse, ExperimentRunnerGivesTheSameRunsOnOneAndTwoThreads) {
-  const auto dir = std::filesystem::path(::testing::TempDir()) / "labecop_reuse_runner";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "e.toml").string();
-  std::ofstream(path) << R"(
+  run_testing::expect_same_runs_on_one_and_two_threads(R"(
 [model]
 scenario = "light_dark_1d"
 
@@ -313,24 +309,8 @@ particles = 100
 runs = 3
 seed = 4
 max_steps = 8
-)";
-  Registry registry;
-  register_native_scenarios(registry);
-  ExperimentResult r[2];
-  for (int threads = 1; threads <= 2; ++threads) {
-    const std::vector<Override> sets{
-        parse_override("experiment.threads=" + std::to_string(threads))};
-    r[threads - 1] =
-        run_experiment(registry, load_experiment(registry, {path, std::nullopt, sets}), {});
-  }
-  ASSERT_EQ(r[0].runs.size(), 3u);
-  ASSERT_EQ(r[1].runs.size(), 3u);
-  for (std::size_t i = 0; i < 3; ++i) {
-    EXPECT_FALSE(r[0].runs[i].failed()) << r[0].first_error;
-    EXPECT_EQ(r[0].runs[i].result.discounted_return, r[1].runs[i].result.discounted_return) << i;
-    EXPECT_EQ(r[0].runs[i].result.mean_episodes, r[1].runs[i].result.mean_episodes) << i;
-  }
-  std::filesystem::remove_all(dir);
+)",
+                                                       3);
 }
 
 TEST(LabecopReuse, OptionsAreValidated) {
