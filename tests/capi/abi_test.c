@@ -5,17 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "labecop/labecop.h"
-
-static int failures = 0;
-
-#define CHECK(cond)                                                            \
-  do {                                                                         \
-    if (!(cond)) {                                                             \
-      fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                              \
-    }                                                                          \
-  } while (0)
+#include "check.h"
 
 /* The call fails with `code` and leaves a non-empty message. */
 #define CHECK_ERROR(call, want)                                                               \
@@ -30,16 +20,6 @@ static int failures = 0;
       fprintf(stderr, "%s:%d: %s left no message\n", __FILE__, __LINE__, #call);              \
       ++failures;                                                                             \
     }                                                                                         \
-  } while (0)
-
-#define CHECK_OK(call)                                                          \
-  do {                                                                          \
-    const int status_ = (call);                                                 \
-    if (status_ != LBC_OK) {                                                    \
-      fprintf(stderr, "%s:%d: %s returned %s: %s\n", __FILE__, __LINE__, #call, \
-              lbc_status_name(status_), lbc_last_error()->message);             \
-      ++failures;                                                               \
-    }                                                                           \
   } while (0)
 
 static int log_calls = 0;

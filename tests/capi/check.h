@@ -1,5 +1,5 @@
-/* Checks shared by the C tests of the ABI written after abi_test.c: each failed
-   check prints where and why, and main returns the count. */
+/* Checks shared by the C tests of the ABI: each failed check prints where and
+   why, and main returns the count. */
 #ifndef LABECOP_TESTS_CAPI_CHECK_H
 #define LABECOP_TESTS_CAPI_CHECK_H
 
