@@ -7,10 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "labecop/registry.hpp"
-#include "labecop/scenarios.hpp"
-#include "labecop/simulator.hpp"
-#include "tree_solver_testing.hpp"
+#include "rock_sample_preferred_runs.hpp"
 
 using namespace labecop;
 
@@ -20,20 +17,9 @@ using namespace labecop;
 // bound 10 fails if the legal actions or the preferred prior stop working
 // (the robot then dithers over CHECKs and never exits).
 TEST(PomcpPreferredSlow, RockSampleNearsThePublishedRangeAtTenThousandEpisodes) {
-  Registry registry;
-  register_native_scenarios(registry);
-  ModelSpec spec;
-  spec.scenario = "rock_sample";
-  const auto model = registry.make_model(spec)->create();
-  Params p;
-  p.set("c", 20.0);
-  p.set("discretisation.kind", std::string("grid"));
-  p.set("discretisation.width", 1.0);
-  p.set("preferred_actions", true);
-  p.set("legal_actions", true);
   constexpr int kRuns = 10;
   const tree_testing::SeededRuns runs =
-      tree_testing::run_cli_seeds(registry, *model, "pomcp", p, kRuns, 10000);
+      tree_testing::preferred_pomcp_on_rock_sample(20.0, kRuns, 10000);
   const tree_testing::RunSummary& s = runs.summary;
   const int exits = runs.exits;
   std::printf(

@@ -14,6 +14,7 @@
 #include "labecop/scenarios.hpp"
 #include "labecop/simulator.hpp"
 #include "rock_sample/rock_sample.hpp"
+#include "rock_sample_preferred_runs.hpp"
 #include "solvers/pomcp.hpp"
 #include "tag/tag.hpp"
 #include "tree_solver_testing.hpp"
@@ -221,20 +222,9 @@ TEST(PomcpPreferred, TagReachesThePublishedLevelAtAThousandEpisodes) {
 // test. The bound fails if illegal actions come back into the tree or the
 // rollouts.
 TEST(PomcpPreferred, RockSampleLegalActionsLiftPreferredPomcpAtAThousandEpisodes) {
-  Registry registry;
-  register_native_scenarios(registry);
-  ModelSpec spec;
-  spec.scenario = "rock_sample";
-  const auto model = registry.make_model(spec)->create();
-  Params p;
-  p.set("c", 100.0);
-  p.set("discretisation.kind", std::string("grid"));
-  p.set("discretisation.width", 1.0);
-  p.set("preferred_actions", true);
-  p.set("legal_actions", true);
   constexpr int kRuns = 20;
   const tree_testing::SeededRuns runs =
-      tree_testing::run_cli_seeds(registry, *model, "pomcp", p, kRuns, 1000);
+      tree_testing::preferred_pomcp_on_rock_sample(100.0, kRuns, 1000);
   const tree_testing::RunSummary& s = runs.summary;
   std::printf(
       "POMCP RockSample, preferred + legal actions, 1000 episodes/step: %.2f +- %.2f over %d "
