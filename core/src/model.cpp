@@ -21,7 +21,7 @@ namespace {
 template <class... C>
 bool has_capability(const Model& model, Capability c, CapabilityList<C...>) {
   bool found = false;
-  ((C::kId == c && (found = model.find<C>() != nullptr, true)) || ...);
+  ((C::kId == c ? void(found = model.find<C>() != nullptr) : void()), ...);
   return found;
 }
 

@@ -22,8 +22,11 @@ struct Problem {
   char text[320];
   Problem() { text[0] = '\0'; }
   bool empty() const { return text[0] == '\0'; }
+  void set(const char* message) {
+    if (empty()) std::snprintf(text, sizeof text, "%s", message);
+  }
   template <typename... Args>
-  void set(const char* format, Args... args) {
+  requires(sizeof...(Args) > 0) void set(const char* format, Args... args) {
     if (empty()) std::snprintf(text, sizeof text, format, args...);
   }
 };
