@@ -150,11 +150,15 @@ bool Passage::predict_gaussian_observation(std::span<const double> s_next, int a
 }
 
 std::string Passage::state_error(std::span<const double> s) const {
-  if (cell_of(s[0], s[1]) < 0)
-    return "[0..1] = (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) +
-           ") is not a cell of the lattice";
   const std::size_t k = status_index();
-  return integer_error(k, s[k], 0, 2, "a status (0 alive, 1 collided, 2 goal)");
+  if (std::string e = integer_error(k, s[k], 0, 2, "a status (0 alive, 1 collided, 2 goal)");
+      !e.empty())
+    return e;
+  // A move that ends the run (into a wall or past the goal row) may leave the lattice.
+  if (s[k] == kAlive && cell_of(s[0], s[1]) < 0)
+    return "[0..1] = (" + std::to_string(s[0]) + ", " + std::to_string(s[1]) +
+           ") is not a cell of the lattice, and the robot is alive";
+  return {};
 }
 
 void Passage::observation_bounds(std::span<double> lo, std::span<double> hi) const {

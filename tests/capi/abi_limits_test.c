@@ -119,6 +119,13 @@ static void test_states_outside_the_model(void) {
   next[0] += 0.3; /* off the lattice */
   CHECK_REFUSED(lbc_model_is_terminal(passage, next, (size_t)info.state_dim, &terminal), LBC_EINVAL,
                 "lbc_model_is_terminal: state[0..1] = (");
+  /* A move into a wall or past the goal row ends the run off the lattice: a real state. */
+  next[info.state_dim - 1] = 1.0; /* collided */
+  CHECK_OK(lbc_model_is_terminal(passage, next, (size_t)info.state_dim, &terminal));
+  CHECK(terminal == 1);
+  next[info.state_dim - 1] = 3.0;
+  CHECK_REFUSED(lbc_model_is_terminal(passage, next, (size_t)info.state_dim, &terminal), LBC_EINVAL,
+                "is not a status (0 alive, 1 collided, 2 goal)");
 
   /* Beliefs and observations given to a planner. */
   lbc_planner* p = NULL;
