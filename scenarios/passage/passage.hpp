@@ -56,7 +56,7 @@ class Passage final : public Model,
   bool predict_gaussian_observation(std::span<const double> s_next, int action,
                                     std::span<double> mean, std::span<double> std) const override;
   bool is_terminal(std::span<const double> s) const override { return s[status_index()] != kAlive; }
-  // The robot stands on a lattice cell and the status is alive, collided or goal.
+  // The status is alive, collided or goal, and an alive robot stands on a lattice cell.
   std::string state_error(std::span<const double> s) const override;
   bool is_observation_informative(int action) const override { return action == kScan; }
   double heuristic(std::span<const double> s, int a_prev, int depth) const override;

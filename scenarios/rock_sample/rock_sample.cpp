@@ -269,8 +269,8 @@ std::string RockSample::state_error(std::span<const double> s) const {
 }
 
 std::string RockSample::observation_error(std::span<const double> o) const {
-  if (o[0] == kBad || o[0] == kGood || o[0] == kNone) return {};
-  return "[0] = " + std::to_string(o[0]) + " is not an observation (0 bad, 1 good, 2 none)";
+  static_assert(kBad == 0.0 && kGood == 1.0 && kNone == 2.0);
+  return integer_error(0, o[0], 0, 2, "an observation (0 bad, 1 good, 2 none)");
 }
 
 void RockSample::observation_bounds(std::span<double> lo, std::span<double> hi) const {

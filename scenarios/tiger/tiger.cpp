@@ -51,9 +51,8 @@ std::string Tiger::state_error(std::span<const double> s) const {
 }
 
 std::string Tiger::observation_error(std::span<const double> o) const {
-  if (o[0] == kHearLeft || o[0] == kHearRight || o[0] == kNone) return {};
-  return "[0] = " + std::to_string(o[0]) +
-         " is not an observation (0 hear-left, 1 hear-right, -1 none)";
+  static_assert(kNone == -1.0 && kHearLeft == 0.0 && kHearRight == 1.0);
+  return integer_error(0, o[0], -1, 1, "an observation (-1 none, 0 hear-left, 1 hear-right)");
 }
 
 void Tiger::observation_bounds(std::span<double> lo, std::span<double> hi) const {
